@@ -1,0 +1,172 @@
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Pipeline;
+
+/// <summary>
+/// What a <see cref="RepairSession"/> shares with its stages for the current frame: the filter's
+/// predictions and their uncertainty, the detect stage's verdict per marker, the (relabelled, swap-corrected)
+/// measurements, and the fusion point where a stage offers an estimate with an uncertainty (the lowest
+/// standard deviation wins, and the output's provenance says whose it was). Positions are metres in the
+/// source's axes; standard deviations are per axis, metres. Owned by the session and valid only inside
+/// <see cref="IFrameStage.Process"/>; the spans are views of preallocated arrays. Not thread-safe.
+/// </summary>
+public sealed class RepairContext
+{
+    internal readonly Vec3[] Raw;
+    internal readonly MeasurementStatus[] StatusArray;
+    internal readonly bool[] TrackedArray;
+    internal readonly Vec3[] PredictedPosition;
+    internal readonly Vec3[] PredictedVelocity;
+    internal readonly float[] PredictedSd;
+    internal readonly Vec3[] OfferPosition;
+    internal readonly float[] OfferSd;
+    internal readonly SampleProvenance[] OfferSource;
+    internal readonly RepairEventBuffer EventBuffer;
+    private readonly string[] _names;
+
+    internal RepairContext(string[] markerNames, RepairOptions options, double frameRateHz, int eventCapacity)
+    {
+        _names = markerNames;
+        var n = markerNames.Length;
+        Options = options;
+        FrameRateHz = frameRateHz;
+        MeasurementSdMetres = Math.Sqrt(options.MeasurementVarianceMm2) * 1e-3;
+        Raw = new Vec3[n];
+        StatusArray = new MeasurementStatus[n];
+        TrackedArray = new bool[n];
+        PredictedPosition = new Vec3[n];
+        PredictedVelocity = new Vec3[n];
+        PredictedSd = new float[n];
+        OfferPosition = new Vec3[n];
+        OfferSd = new float[n];
+        OfferSource = new SampleProvenance[n];
+        EventBuffer = new RepairEventBuffer(eventCapacity);
+    }
+
+    /// <summary>Marker labels of the layout, in slot order.</summary>
+    public IReadOnlyList<string> MarkerNames => _names;
+
+    /// <summary>Number of labelled markers.</summary>
+    public int MarkerCount => _names.Length;
+
+    /// <summary>The session's options.</summary>
+    public RepairOptions Options { get; }
+
+    /// <summary>The nominal frame rate, Hz.</summary>
+    public double FrameRateHz { get; }
+
+    /// <summary>The measurement noise standard deviation per axis, metres (sqrt of R).</summary>
+    public double MeasurementSdMetres { get; }
+
+    /// <summary>The current frame's number.</summary>
+    public long FrameNumber { get; internal set; }
+
+    /// <summary>The current frame's time, seconds (from frame numbers or timestamps, per the options).</summary>
+    public double TimeSeconds { get; internal set; }
+
+    /// <summary>Time since the previous frame, seconds (0 on the first frame).</summary>
+    public double DtSeconds { get; internal set; }
+
+    /// <summary>The stage point being run.</summary>
+    public FrameStagePoint Point { get; internal set; }
+
+    /// <summary>Per marker: the measurement in metres after relabelling and swap correction
+    /// (<see cref="Vec3.Missing"/> when none). Its verdict is in <see cref="Status"/>.</summary>
+    public ReadOnlySpan<Vec3> Measurements => Raw;
+
+    /// <summary>Per marker: the detect stage's verdict (until detection has run: Missing or Accepted by presence).</summary>
+    public ReadOnlySpan<MeasurementStatus> Status => StatusArray;
+
+    /// <summary>Per marker: true when its filter holds a state (it has been seen and not lost past the horizon).</summary>
+    public ReadOnlySpan<bool> Tracked => TrackedArray;
+
+    /// <summary>Per marker: the filter's prediction for this frame (before this frame's measurement), metres;
+    /// <see cref="Vec3.Missing"/> when not tracked.</summary>
+    public ReadOnlySpan<Vec3> PredictedPositions => PredictedPosition;
+
+    /// <summary>Per marker: the filter's predicted velocity, metres per second; missing when not tracked.</summary>
+    public ReadOnlySpan<Vec3> PredictedVelocities => PredictedVelocity;
+
+    /// <summary>Per marker: per-axis standard deviation of the prediction, metres; NaN when not tracked.</summary>
+    public ReadOnlySpan<float> PredictedSdMetres => PredictedSd;
+
+    /// <summary>
+    /// Identify stages only: gives missing marker <paramref name="marker"/> the position of a returning
+    /// anonymous marker (metres). The measurement is then gated like any other; when accepted its provenance
+    /// is <see cref="SampleProvenance.Relabelled"/>. False (nothing changed) if the marker already has a measurement.
+    /// </summary>
+    public bool Relabel(int marker, Vec3 positionMetres)
+    {
+        if (Point != FrameStagePoint.Identify)
+        {
+            throw new InvalidOperationException("Relabel is only allowed at FrameStagePoint.Identify");
+        }
+        if (StatusArray[marker] != MeasurementStatus.Missing || !positionMetres.IsValid)
+        {
+            return false;
+        }
+        Raw[marker] = positionMetres;
+        StatusArray[marker] = MeasurementStatus.Relabelled;
+        return true;
+    }
+
+    /// <summary>
+    /// Rigid-body and skeleton stages: rejects an accepted measurement as a mis-track (for example a marker
+    /// further from its segment's template than its spread allows). The output falls back to the best
+    /// offered estimate, the filter is not updated with it, and a <see cref="RepairEventKind.StageRejected"/>
+    /// event is recorded. False when the marker had no accepted measurement.
+    /// </summary>
+    public bool RejectMeasurement(int marker)
+    {
+        if (Point == FrameStagePoint.Identify)
+        {
+            throw new InvalidOperationException("RejectMeasurement is not allowed before detection");
+        }
+        var s = StatusArray[marker];
+        if (s is not (MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped))
+        {
+            return false;
+        }
+        StatusArray[marker] = MeasurementStatus.Rejected;
+        AddEvent(RepairEventKind.StageRejected, marker);
+        return true;
+    }
+
+    /// <summary>
+    /// The fusion point: offers an estimate of marker <paramref name="marker"/> (metres) with its per-axis
+    /// standard deviation (metres) from <paramref name="source"/> (<see cref="SampleProvenance.RigidBody"/> or
+    /// <see cref="SampleProvenance.Skeleton"/>). For a marker without an accepted measurement, the estimate with
+    /// the lowest standard deviation among the filter's prediction and all offers is output (if within
+    /// <see cref="RepairOptions.MaxSdMetres"/>), with the winner's provenance. Accepted measurements are never
+    /// replaced by offers. Returns true when this offer is now the best stage offer.
+    /// </summary>
+    public bool OfferEstimate(int marker, Vec3 positionMetres, double sdMetres, SampleProvenance source)
+    {
+        if (source is SampleProvenance.Unavailable or SampleProvenance.Measured)
+        {
+            throw new ArgumentOutOfRangeException(nameof(source), source, "an offered estimate needs an estimating provenance (RigidBody, Skeleton, ...)");
+        }
+        if (!positionMetres.IsValid || !(sdMetres >= 0) || double.IsInfinity(sdMetres))
+        {
+            return false;
+        }
+        if (!(sdMetres < OfferSd[marker]) && !float.IsNaN(OfferSd[marker]))
+        {
+            return false;
+        }
+        OfferPosition[marker] = positionMetres;
+        OfferSd[marker] = (float)sdMetres;
+        OfferSource[marker] = source;
+        return true;
+    }
+
+    /// <summary>Records an event for the current frame (false when the frame's event buffer is full).</summary>
+    public bool AddEvent(RepairEventKind kind, int marker, int otherMarker = -1, int frames = 0) =>
+        EventBuffer.Add(new RepairEvent(kind, marker, FrameNumber, otherMarker, frames));
+
+    internal void ClearOffers()
+    {
+        Array.Fill(OfferSd, float.NaN);
+    }
+}

@@ -1,0 +1,790 @@
+using MarkerRepair.Core.Filtering;
+using MarkerRepair.Core.Frames;
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Pipeline;
+
+/// <summary>
+/// Repairs a stream of <see cref="MarkerFrame"/>s of one marker layout, in place, one frame at a time,
+/// strictly causally (frame t uses frames up to t). The same session serves live NatNet frames and
+/// replayed takes. It owns all per-marker state, preallocated at construction: <see cref="Process"/>
+/// allocates nothing in steady state.
+/// <para>
+/// Each frame runs, in order:
+/// <list type="number">
+/// <item>time: dt from the frame numbers and the rate (or timestamps); a dropped frame is a longer dt,
+/// time going backwards restarts the session;</item>
+/// <item>predict: every tracked marker's constant-velocity Kalman filter, equations (4) and (5);</item>
+/// <item>identify: <see cref="FrameStagePoint.Identify"/> stages (relabelling);</item>
+/// <item>detect: the paper's jump test <c>|x_t - x_{t-1}| &gt; delta</c> together with the innovation gate
+/// (squared Mahalanobis distance against a chi-square value); swapped label pairs are exchanged back;
+/// runs of rejections that are real fast motion are re-accepted;</item>
+/// <item>filter: provisional output: accepted measurements unchanged, predictions for missing or rejected
+/// markers, unavailable past <see cref="RepairOptions.MaxGapFrames"/> or <see cref="RepairOptions.MaxSdMetres"/>;</item>
+/// <item>rigid-body and skeleton stages (<see cref="FrameStagePoint.RigidBody"/>, <see cref="FrameStagePoint.Skeleton"/>),
+/// which may offer estimates and reject mis-tracks;</item>
+/// <item>emit: fusion (lowest standard deviation wins), the filter's update with the final accepted
+/// measurement and piecewise velocity, equations (6) to (8), provenance, standard deviation and events.</item>
+/// </list>
+/// </para>
+/// Not thread-safe: one session per stream, used from one thread at a time.
+/// </summary>
+public sealed class RepairSession
+{
+    private readonly string[] _names;
+    private readonly int _n;
+    private readonly KalmanSettings _ks;
+    private readonly double _r;
+    private readonly double _rSd;
+    private readonly IFrameStage[] _identifyStages;
+    private readonly IFrameStage[] _rigidStages;
+    private readonly IFrameStage[] _skeletonStages;
+    private readonly RepairContext _ctx;
+    private readonly JumpRunTracker _runs;
+    private readonly PiecewiseVelocitySampler _sampler;
+    private readonly AdaptiveAcceleration _acceleration;
+
+    private readonly MarkerKalmanFilter[] _filters;
+    private readonly bool[] _predictionValid;
+    private readonly bool[] _updatedLast;
+    private readonly bool[] _rejectedLast;
+    private readonly bool[] _measuredLast;
+    private readonly bool[] _seen;
+    private readonly long[] _lastMeasuredTick;
+    private readonly double[] _lastAcceptedTime;
+    private readonly double[] _lastUpdateTime;
+    private readonly Vec3[] _anchorPosition;
+    private readonly Vec3[] _anchorVelocity;
+    private readonly Vec3[] _lastOutput;
+    private readonly bool[] _inGap;
+    private readonly long[] _gapStartTick;
+    private readonly int[] _swapPartner;
+    private readonly int[] _newPartner;
+    private readonly long[] _swapStartTick;
+    private readonly int[] _flagged;
+    private readonly double[] _ownD2;
+    private readonly double[] _gateExtra;
+    private readonly bool[] _reinit;
+    private readonly Vec3[] _reinitVelocity;
+    private readonly Vec3[] _meanVelocity;
+    private readonly double[] _velocityVariance;
+    private readonly bool[] _suspicious;
+    private readonly bool[] _suspectValid;
+    private readonly long[] _suspectTick;
+    private readonly double[] _suspectTime;
+    private readonly Vec3[] _suspectPosition;
+    private readonly Vec3[] _suspectVelocity;
+
+    private bool _started;
+    private long _firstFrameNumber;
+    private long _lastFrameNumber;
+    private double _firstTimestamp;
+    private double _lastTimestamp;
+    private long _tick;
+
+    /// <summary>Creates a session for a marker layout.</summary>
+    /// <param name="markerNames">Labels of the markers, in slot order (every frame passed in has this many slots).</param>
+    /// <param name="frameRateHz">The source's nominal frame rate, Hz (positive).</param>
+    /// <param name="options">Tunables; validated here.</param>
+    /// <param name="stages">Stages to plug in (relabelling, rigid bodies, skeleton), run at their
+    /// <see cref="IFrameStage.Point"/> in the order given. Null or empty: the filter alone.</param>
+    public RepairSession(IReadOnlyList<string> markerNames, double frameRateHz, RepairOptions options, IReadOnlyList<IFrameStage>? stages = null)
+    {
+        ArgumentNullException.ThrowIfNull(markerNames);
+        ArgumentNullException.ThrowIfNull(options);
+        if (!(frameRateHz > 0) || !double.IsFinite(frameRateHz))
+        {
+            throw new ArgumentOutOfRangeException(nameof(frameRateHz), frameRateHz, "frame rate must be positive and finite");
+        }
+        options.Validate();
+        _names = [.. markerNames];
+        _n = _names.Length;
+        Options = options;
+        FrameRateHz = frameRateHz;
+        _ks = options.ToKalmanSettings();
+        _r = _ks.MeasurementVariance;
+        _rSd = Math.Sqrt(_r);
+
+        var stageList = stages ?? [];
+        _identifyStages = StagesAt(stageList, FrameStagePoint.Identify);
+        _rigidStages = StagesAt(stageList, FrameStagePoint.RigidBody);
+        _skeletonStages = StagesAt(stageList, FrameStagePoint.Skeleton);
+
+        _ctx = new RepairContext(_names, options, frameRateHz, 4 * _n + 16);
+        _runs = new JumpRunTracker(_n, options.ReacquireFrames, options.AcceptStepAfterFrames, options.ReacquireToleranceMetres);
+        _sampler = _ks.CreateSampler(_n, frameRateHz);
+        _acceleration = _ks.CreateAdaptiveAcceleration(_n);
+
+        _filters = new MarkerKalmanFilter[_n];
+        _predictionValid = new bool[_n];
+        _updatedLast = new bool[_n];
+        _rejectedLast = new bool[_n];
+        _measuredLast = new bool[_n];
+        _seen = new bool[_n];
+        _lastMeasuredTick = new long[_n];
+        _lastAcceptedTime = new double[_n];
+        _lastUpdateTime = new double[_n];
+        _anchorPosition = new Vec3[_n];
+        _anchorVelocity = new Vec3[_n];
+        _lastOutput = new Vec3[_n];
+        _inGap = new bool[_n];
+        _gapStartTick = new long[_n];
+        _swapPartner = new int[_n];
+        _newPartner = new int[_n];
+        _swapStartTick = new long[_n];
+        _flagged = new int[_n];
+        _ownD2 = new double[_n];
+        _gateExtra = new double[_n];
+        _reinit = new bool[_n];
+        _reinitVelocity = new Vec3[_n];
+        _meanVelocity = new Vec3[_n];
+        _velocityVariance = new double[_n];
+        _suspicious = new bool[_n];
+        _suspectValid = new bool[_n];
+        _suspectTick = new long[_n];
+        _suspectTime = new double[_n];
+        _suspectPosition = new Vec3[_n];
+        _suspectVelocity = new Vec3[_n];
+        ResetState();
+    }
+
+    /// <summary>Marker labels, in slot order.</summary>
+    public IReadOnlyList<string> MarkerNames => _names;
+
+    /// <summary>Number of labelled markers per frame.</summary>
+    public int MarkerCount => _n;
+
+    /// <summary>The nominal frame rate, Hz.</summary>
+    public double FrameRateHz { get; }
+
+    /// <summary>The session's options.</summary>
+    public RepairOptions Options { get; }
+
+    /// <summary>The per-frame context shared with stages (predictions, verdicts), valid after <see cref="Process"/> until the next call.</summary>
+    public RepairContext Context => _ctx;
+
+    /// <summary>The events of the last processed frame (a view of a preallocated buffer, valid until the next call).</summary>
+    public ReadOnlySpan<RepairEvent> Events => _ctx.EventBuffer.Events;
+
+    /// <summary>Events that did not fit the per-frame buffer since the session was created (normally 0).</summary>
+    public long DroppedEventCount => _ctx.EventBuffer.Dropped;
+
+    /// <summary>Creates a frame sized for this session's layout.</summary>
+    public MarkerFrame CreateFrame(int anonymousCapacity = MarkerFrame.DefaultAnonymousCapacity) => new(_n, anonymousCapacity);
+
+    /// <summary>Forgets all per-marker state, as if no frame had been seen (stages are reset too).</summary>
+    public void Reset()
+    {
+        ResetState();
+        ResetStages();
+    }
+
+    /// <summary>
+    /// Repairs <paramref name="frame"/> in place (see the class summary for the stages). On return its
+    /// positions, provenance and standard deviations are the repaired output, and <see cref="Events"/> lists
+    /// what happened. Allocation-free in steady state.
+    /// </summary>
+    /// <exception cref="ArgumentException">The frame's marker count differs from the layout's.</exception>
+    public void Process(MarkerFrame frame)
+    {
+        ArgumentNullException.ThrowIfNull(frame);
+        if (frame.MarkerCount != _n)
+        {
+            throw new ArgumentException($"frame has {frame.MarkerCount} marker slots, the session's layout {_n}", nameof(frame));
+        }
+        var ctx = _ctx;
+        ctx.EventBuffer.Clear();
+        var dt = AdvanceTime(frame);
+        PredictAll(frame, dt);
+        ctx.ClearOffers();
+
+        RunStages(_identifyStages, FrameStagePoint.Identify, frame);
+        Detect(dt);
+        WriteProvisional(frame);
+        RunStages(_rigidStages, FrameStagePoint.RigidBody, frame);
+        RunStages(_skeletonStages, FrameStagePoint.Skeleton, frame);
+        Commit(frame, dt);
+    }
+
+    private static IFrameStage[] StagesAt(IReadOnlyList<IFrameStage> stages, FrameStagePoint point)
+    {
+        var list = new List<IFrameStage>();
+        for (var i = 0; i < stages.Count; i++)
+        {
+            ArgumentNullException.ThrowIfNull(stages[i], nameof(stages));
+            if (stages[i].Point == point)
+            {
+                list.Add(stages[i]);
+            }
+        }
+        return [.. list];
+    }
+
+    private void ResetStages()
+    {
+        foreach (var s in _identifyStages)
+        {
+            s.Reset();
+        }
+        foreach (var s in _rigidStages)
+        {
+            s.Reset();
+        }
+        foreach (var s in _skeletonStages)
+        {
+            s.Reset();
+        }
+    }
+
+    private void ResetState()
+    {
+        _started = false;
+        _tick = 0;
+        Array.Clear(_ctx.TrackedArray);
+        Array.Clear(_predictionValid);
+        Array.Clear(_updatedLast);
+        Array.Clear(_rejectedLast);
+        Array.Clear(_measuredLast);
+        Array.Clear(_seen);
+        Array.Clear(_inGap);
+        Array.Fill(_swapPartner, -1);
+        Array.Fill(_lastOutput, Vec3.Missing);
+        Array.Clear(_meanVelocity);
+        Array.Clear(_velocityVariance);
+        Array.Clear(_suspectValid);
+        _runs.ClearAll();
+        _sampler.ClearAll();
+        _acceleration.ResetAll();
+    }
+
+    private double AdvanceTime(MarkerFrame frame)
+    {
+        var ctx = _ctx;
+        double dt = 0;
+        long steps = 0;
+        if (_started)
+        {
+            if (Options.TimeSource == RepairTimeSource.FrameNumbers)
+            {
+                steps = frame.FrameNumber - _lastFrameNumber;
+                dt = steps / FrameRateHz;
+            }
+            else
+            {
+                dt = frame.TimestampSeconds - _lastTimestamp;
+                steps = double.IsFinite(dt) ? Math.Max(1L, (long)Math.Round(dt * FrameRateHz)) : 0;
+            }
+            if (steps <= 0 || !(dt > 0) || !double.IsFinite(dt))
+            {
+                // Time went backwards or stood still (a replay looped, a new take): start again.
+                ResetState();
+                ResetStages();
+                ctx.EventBuffer.Add(new RepairEvent(RepairEventKind.Reset, -1, frame.FrameNumber, -1, 0));
+                dt = 0;
+                steps = 0;
+            }
+        }
+        if (!_started)
+        {
+            _started = true;
+            _firstFrameNumber = frame.FrameNumber;
+            _firstTimestamp = frame.TimestampSeconds;
+        }
+        _tick += steps;
+        _lastFrameNumber = frame.FrameNumber;
+        _lastTimestamp = frame.TimestampSeconds;
+        ctx.FrameNumber = frame.FrameNumber;
+        ctx.DtSeconds = dt;
+        ctx.TimeSeconds = Options.TimeSource == RepairTimeSource.FrameNumbers
+            ? (frame.FrameNumber - _firstFrameNumber) / FrameRateHz
+            : frame.TimestampSeconds - _firstTimestamp;
+        return dt;
+    }
+
+    private void PredictAll(MarkerFrame frame, double dt)
+    {
+        // Unit-noise steps, scaled per marker by its own sigmaA^2.
+        var cv = AxisTransition.ConstantVelocity(dt, 1.0);
+        var tau = _ks.CoastTauSeconds;
+        var previousTime = _ctx.TimeSeconds - dt;
+        var ctx = _ctx;
+        var positions = frame.Positions;
+        var measured = frame.Measured;
+        var maxSd = Options.MaxSdMetres;
+        var maxGap = Options.MaxGapFrames;
+        for (var i = 0; i < _n; i++)
+        {
+            var p = positions[i];
+            var has = measured[i] && p.IsValid;
+            ctx.Raw[i] = has ? p : Vec3.Missing;
+            ctx.StatusArray[i] = has ? MeasurementStatus.Accepted : MeasurementStatus.Missing;
+            _reinit[i] = false;
+            _suspicious[i] = false;
+            _newPartner[i] = -1;
+            if (ctx.TrackedArray[i])
+            {
+                ref var f = ref _filters[i];
+                // The paper's transition after an update or a rejected measurement (the marker is in view: a
+                // spike's prediction must not loosen its own gate); the fading one while it is missing.
+                var step = _updatedLast[i] || _rejectedLast[i]
+                    ? cv.WithAccelerationVariance(_acceleration.Variance(i))
+                    : AxisTransition.Coasting(dt, previousTime - _lastUpdateTime[i], tau, 1.0)
+                        .WithAccelerationVariance(_acceleration.Variance(i))
+                        .WithVelocityUncertainty(_velocityVariance[i]);
+                f.Predict(step, _meanVelocity[i]);
+                var sd = f.PositionSd;
+                ctx.PredictedPosition[i] = f.Position;
+                ctx.PredictedVelocity[i] = f.Velocity;
+                ctx.PredictedSd[i] = (float)sd;
+                _predictionValid[i] = _tick - _lastMeasuredTick[i] <= maxGap && sd <= maxSd;
+            }
+            else
+            {
+                ctx.PredictedPosition[i] = Vec3.Missing;
+                ctx.PredictedVelocity[i] = Vec3.Missing;
+                ctx.PredictedSd[i] = float.NaN;
+                _predictionValid[i] = false;
+            }
+        }
+    }
+
+    private void RunStages(IFrameStage[] stages, FrameStagePoint point, MarkerFrame frame)
+    {
+        _ctx.Point = point;
+        for (var s = 0; s < stages.Length; s++)
+        {
+            stages[s].Process(frame, _ctx);
+        }
+    }
+
+    private void Detect(double dt)
+    {
+        var ctx = _ctx;
+        var gate = Options.InnovationGateChiSquare;
+        var delta = Options.JumpMinDisplacementMetres + Options.JumpExpectedSpeedMetresPerSecond * dt;
+        var delta2 = delta * delta;
+        var floor = Options.GateFloorSpeedChangeMetresPerSecond * dt;
+        var floor2 = floor * floor;
+        var speedFraction = Options.GateSpeedFraction;
+        var flaggedCount = 0;
+        for (var i = 0; i < _n; i++)
+        {
+            var st = ctx.StatusArray[i];
+            if (st == MeasurementStatus.Missing)
+            {
+                if (_runs.RunLength(i) > 0)
+                {
+                    ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+                    _runs.Clear(i);
+                }
+                continue;
+            }
+            if (!_predictionValid[i])
+            {
+                _runs.Clear(i);
+                continue; // (re)starts the filter
+            }
+            var turn = speedFraction * dt;
+            _gateExtra[i] = turn * turn * ctx.PredictedVelocity[i].LengthSquared;
+            var d2 = _filters[i].MahalanobisSquared(ctx.Raw[i], _r, _gateExtra[i]);
+            _ownD2[i] = d2;
+            // The paper's |x_t - x_{t-1}| > delta, and the innovation gate: both must fail to reject.
+            if (d2 > gate || ContinuesRun(i, floor2))
+            {
+                // Outside the gate: a swap candidate, and a jump if the paper's test and the floor agree.
+                _flagged[flaggedCount++] = i;
+                continue;
+            }
+            EndRun(i);
+        }
+
+        if (Options.DetectSwaps && flaggedCount >= 2)
+        {
+            ResolveSwaps(flaggedCount, gate);
+        }
+        ReportSwaps();
+
+        for (var k = 0; k < flaggedCount; k++)
+        {
+            var i = _flagged[k];
+            if (_newPartner[i] >= 0)
+            {
+                continue;
+            }
+            var z = ctx.Raw[i];
+            var last = _lastOutput[i];
+            // The paper's |x_t - x_{t-1}| > delta, the innovation gate (failed, or it would not be here) and the floor.
+            var moved = !last.IsValid || (z - last).LengthSquared > delta2;
+            if (moved && (z - ctx.PredictedPosition[i]).LengthSquared > floor2)
+            {
+                JudgeRejected(i);
+                continue;
+            }
+            // Accepted although outside the gate (saved by delta or the floor): remember the track before it,
+            // in case it was a small spike and the marker comes back (see JudgeRejected).
+            _suspicious[i] = true;
+            EndRun(i);
+        }
+    }
+
+    /// <summary>Inside the gate, but still on the track of a run of rejections (a long spike whose prediction
+    /// grew uncertain), and away from the prediction by more than the floor: the run goes on.</summary>
+    private bool ContinuesRun(int i, double floor2)
+    {
+        var ctx = _ctx;
+        return _runs.RunLength(i) > 0
+            && (ctx.Raw[i] - ctx.PredictedPosition[i]).LengthSquared > floor2
+            && _runs.Continues(i, ctx.TimeSeconds, ctx.Raw[i], ctx.PredictedVelocity[i]);
+    }
+
+    private void EndRun(int i)
+    {
+        if (_runs.RunLength(i) > 0)
+        {
+            _ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+            _runs.Clear(i);
+        }
+    }
+
+    /// <summary>
+    /// Among the markers that failed the jump test, finds pairs whose measurements fit each other's
+    /// predictions (both within the gate) better than their own (lower summed squared Mahalanobis distance),
+    /// and exchanges their measurements back. Greedy, best partner first; O(F^2) in the F flagged markers.
+    /// </summary>
+    private void ResolveSwaps(int flaggedCount, double gate)
+    {
+        var ctx = _ctx;
+        for (var a = 0; a < flaggedCount; a++)
+        {
+            var i = _flagged[a];
+            if (_newPartner[i] >= 0)
+            {
+                continue;
+            }
+            var best = -1;
+            var bestCost = double.PositiveInfinity;
+            for (var b = a + 1; b < flaggedCount; b++)
+            {
+                var j = _flagged[b];
+                if (_newPartner[j] >= 0)
+                {
+                    continue;
+                }
+                var dij = _filters[i].MahalanobisSquared(ctx.Raw[j], _r, _gateExtra[i]);
+                if (dij > gate)
+                {
+                    continue;
+                }
+                var dji = _filters[j].MahalanobisSquared(ctx.Raw[i], _r, _gateExtra[j]);
+                if (dji > gate)
+                {
+                    continue;
+                }
+                var cost = dij + dji;
+                if (cost < _ownD2[i] + _ownD2[j] && cost < bestCost)
+                {
+                    bestCost = cost;
+                    best = j;
+                }
+            }
+            if (best >= 0)
+            {
+                (ctx.Raw[i], ctx.Raw[best]) = (ctx.Raw[best], ctx.Raw[i]);
+                ctx.StatusArray[i] = MeasurementStatus.Swapped;
+                ctx.StatusArray[best] = MeasurementStatus.Swapped;
+                _newPartner[i] = best;
+                _newPartner[best] = i;
+                _runs.Clear(i);
+                _runs.Clear(best);
+            }
+        }
+    }
+
+    private void ReportSwaps()
+    {
+        var ctx = _ctx;
+        for (var i = 0; i < _n; i++)
+        {
+            var old = _swapPartner[i];
+            var now = _newPartner[i];
+            if (old == now)
+            {
+                continue;
+            }
+            if (old >= 0 && i < old && _swapPartner[old] == i)
+            {
+                ctx.AddEvent(RepairEventKind.SwapEnd, i, old, (int)(_tick - _swapStartTick[i]));
+            }
+            if (now >= 0 && i < now)
+            {
+                ctx.AddEvent(RepairEventKind.SwapStart, i, now);
+                _swapStartTick[i] = _tick;
+            }
+        }
+        Array.Copy(_newPartner, _swapPartner, _n);
+    }
+
+    private void JudgeRejected(int i)
+    {
+        var ctx = _ctx;
+        var z = ctx.Raw[i];
+        var t = ctx.TimeSeconds;
+        if (_runs.RunLength(i) == 0 && BackOnEarlierTrack(i, t, z))
+        {
+            // The previous, suspicious acceptance was a spike the floor let through: this is the real track.
+            ctx.AddEvent(RepairEventKind.LateJump, i, -1, (int)(_tick - _suspectTick[i]));
+            ctx.StatusArray[i] = MeasurementStatus.Accepted;
+            _reinit[i] = true;
+            _reinitVelocity[i] = _suspectVelocity[i];
+            _suspectValid[i] = false;
+            return;
+        }
+        if (_runs.RunLength(i) == 0)
+        {
+            var afterGap = !_measuredLast[i];
+            var anchorVelocity = afterGap ? ctx.PredictedVelocity[i] : _anchorVelocity[i];
+            _runs.Start(i, _anchorPosition[i], anchorVelocity, _lastAcceptedTime[i], afterGap, t, z);
+            ctx.StatusArray[i] = MeasurementStatus.Rejected;
+            ctx.AddEvent(RepairEventKind.Jump, i);
+            return;
+        }
+        var decision = _runs.Add(i, t, z, Math.Sqrt(_acceleration.Variance(i)));
+        if (decision == ReacquireDecision.Reject)
+        {
+            ctx.StatusArray[i] = MeasurementStatus.Rejected;
+            return;
+        }
+        ctx.AddEvent(decision == ReacquireDecision.AcceptStep ? RepairEventKind.StepAccepted : RepairEventKind.Reacquired, i, -1, _runs.RunLength(i));
+        _reinit[i] = true;
+        _reinitVelocity[i] = _runs.RunVelocity(i);
+        _runs.Clear(i);
+    }
+
+    /// <summary>
+    /// True when a rejected measurement lies on the extrapolation of the track held before a recent suspicious
+    /// acceptance (within the reacquire tolerance plus three sigmaA of the marker's acceleration over the time).
+    /// </summary>
+    private bool BackOnEarlierTrack(int i, double t, Vec3 z)
+    {
+        if (!_suspectValid[i])
+        {
+            return false;
+        }
+        if (_tick - _suspectTick[i] > Options.AcceptStepAfterFrames)
+        {
+            _suspectValid[i] = false;
+            return false;
+        }
+        var span = t - _suspectTime[i];
+        var expected = _suspectPosition[i] + _suspectVelocity[i] * span;
+        var allowed = Options.ReacquireToleranceMetres + 1.5 * Math.Sqrt(_acceleration.Variance(i)) * span * span;
+        return (z - expected).LengthSquared <= allowed * allowed;
+    }
+
+    private void WriteProvisional(MarkerFrame frame)
+    {
+        var ctx = _ctx;
+        var positions = frame.Positions;
+        var provenance = frame.Provenance;
+        var sds = frame.SdMetres;
+        var measurementSd = (float)_rSd;
+        for (var i = 0; i < _n; i++)
+        {
+            switch (ctx.StatusArray[i])
+            {
+                case MeasurementStatus.Accepted:
+                    positions[i] = ctx.Raw[i];
+                    provenance[i] = SampleProvenance.Measured;
+                    sds[i] = measurementSd;
+                    break;
+                case MeasurementStatus.Relabelled:
+                    positions[i] = ctx.Raw[i];
+                    provenance[i] = SampleProvenance.Relabelled;
+                    sds[i] = measurementSd;
+                    break;
+                case MeasurementStatus.Swapped:
+                    positions[i] = ctx.Raw[i];
+                    provenance[i] = SampleProvenance.Corrected;
+                    sds[i] = measurementSd;
+                    break;
+                default:
+                    if (_predictionValid[i])
+                    {
+                        positions[i] = ctx.PredictedPosition[i];
+                        provenance[i] = ctx.StatusArray[i] == MeasurementStatus.Rejected ? SampleProvenance.Corrected : SampleProvenance.Predicted;
+                        sds[i] = ctx.PredictedSd[i];
+                    }
+                    else
+                    {
+                        positions[i] = Vec3.Missing;
+                        provenance[i] = SampleProvenance.Unavailable;
+                        sds[i] = float.NaN;
+                    }
+                    break;
+            }
+        }
+    }
+
+    private void Commit(MarkerFrame frame, double dt)
+    {
+        var ctx = _ctx;
+        var positions = frame.Positions;
+        var provenance = frame.Provenance;
+        var sds = frame.SdMetres;
+        var t = ctx.TimeSeconds;
+        var maxSd = Options.MaxSdMetres;
+        var meanWeight = _ks.MeanVelocityWeight(dt);
+        var spreadWeight = KalmanSettings.VelocitySpreadWeight(dt);
+        var releaseWeight = _acceleration.ReleaseWeight(dt);
+        for (var i = 0; i < _n; i++)
+        {
+            var st = ctx.StatusArray[i];
+            ref var f = ref _filters[i];
+            _rejectedLast[i] = st == MeasurementStatus.Rejected;
+            if (st is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped)
+            {
+                var z = ctx.Raw[i];
+                if (_reinit[i] || !ctx.TrackedArray[i] || !_predictionValid[i])
+                {
+                    var v = _reinit[i] ? _reinitVelocity[i] : Vec3.Zero;
+                    f.Initialize(z, v, _r, 0, _ks.InitialVelocityVariance);
+                    _sampler.Clear(i);
+                    _acceleration.Reset(i);
+                    if (!_reinit[i])
+                    {
+                        _suspectValid[i] = false;
+                    }
+                }
+                else
+                {
+                    if (_suspicious[i] && (!_suspectValid[i] || _tick - _suspectTick[i] > Options.AcceptStepAfterFrames))
+                    {
+                        _suspectValid[i] = true;
+                        _suspectTick[i] = _tick;
+                        _suspectTime[i] = _lastAcceptedTime[i];
+                        _suspectPosition[i] = _anchorPosition[i];
+                        _suspectVelocity[i] = _anchorVelocity[i];
+                    }
+                    if (_sampler.TryGetAcceleration(i, t, z, out var acc, out var spans))
+                    {
+                        _acceleration.Observe(i, acc, spans, releaseWeight);
+                    }
+                    if (_sampler.TryGetVelocity(i, t, z, out var zv, out var span))
+                    {
+                        _ks.VelocityNoise(span, _acceleration.Variance(i), out var rpv, out var rvv);
+                        f.UpdatePositionAndVelocity(z, zv, _r, rpv, rvv);
+                    }
+                    else
+                    {
+                        f.UpdatePosition(z, _r);
+                    }
+                }
+                _sampler.Push(i, t, z);
+                _meanVelocity[i] += (f.Velocity - _meanVelocity[i]) * meanWeight;
+                _velocityVariance[i] += ((f.Velocity - _meanVelocity[i]).LengthSquared / 3.0 - _velocityVariance[i]) * spreadWeight;
+                ctx.TrackedArray[i] = true;
+                _seen[i] = true;
+                _updatedLast[i] = true;
+                _measuredLast[i] = true;
+                _lastMeasuredTick[i] = _tick;
+                _lastAcceptedTime[i] = t;
+                _lastUpdateTime[i] = t;
+                _anchorPosition[i] = f.Position;
+                _anchorVelocity[i] = f.Velocity;
+                if (Options.SmoothMeasured)
+                {
+                    positions[i] = f.Position;
+                    provenance[i] = SampleProvenance.Smoothed;
+                    sds[i] = (float)f.PositionSd;
+                }
+                else
+                {
+                    // Rewritten in case a stage touched the slot: a good measurement leaves bit for bit.
+                    positions[i] = z;
+                }
+            }
+            else
+            {
+                CommitEstimate(i, st, frame, maxSd);
+            }
+
+            if (st != MeasurementStatus.Missing)
+            {
+                if (_inGap[i])
+                {
+                    ctx.AddEvent(RepairEventKind.GapEnd, i, -1, (int)(_tick - _gapStartTick[i]));
+                    _inGap[i] = false;
+                }
+            }
+            else if (!_inGap[i] && _seen[i])
+            {
+                _inGap[i] = true;
+                _gapStartTick[i] = _tick;
+                ctx.AddEvent(RepairEventKind.GapStart, i);
+            }
+            _lastOutput[i] = positions[i];
+        }
+    }
+
+    private void CommitEstimate(int i, MeasurementStatus st, MarkerFrame frame, double maxSd)
+    {
+        var ctx = _ctx;
+        ref var f = ref _filters[i];
+        _measuredLast[i] = false;
+        var bestSd = _predictionValid[i] ? ctx.PredictedSd[i] : double.PositiveInfinity;
+        var offerSd = ctx.OfferSd[i];
+        var useOffer = !float.IsNaN(offerSd) && offerSd < bestSd && offerSd <= maxSd;
+        if (useOffer)
+        {
+            var pos = ctx.OfferPosition[i];
+            frame.Positions[i] = pos;
+            frame.Provenance[i] = ctx.OfferSource[i];
+            frame.SdMetres[i] = offerSd;
+            if (Options.FeedStageEstimatesToFilter)
+            {
+                var variance = Math.Max((double)offerSd * offerSd, 1e-12);
+                if (ctx.TrackedArray[i])
+                {
+                    f.UpdatePosition(pos, variance);
+                }
+                else
+                {
+                    f.Initialize(pos, Vec3.Zero, variance, 0, _ks.InitialVelocityVariance);
+                    _acceleration.Reset(i);
+                    ctx.TrackedArray[i] = true;
+                    _seen[i] = true;
+                    _sampler.Clear(i);
+                }
+                _updatedLast[i] = true;
+                _lastUpdateTime[i] = ctx.TimeSeconds;
+            }
+            else
+            {
+                _updatedLast[i] = false;
+            }
+            return;
+        }
+
+        _updatedLast[i] = false;
+        if (_predictionValid[i])
+        {
+            frame.Positions[i] = ctx.PredictedPosition[i];
+            frame.Provenance[i] = st == MeasurementStatus.Rejected ? SampleProvenance.Corrected : SampleProvenance.Predicted;
+            frame.SdMetres[i] = ctx.PredictedSd[i];
+            return;
+        }
+
+        frame.Positions[i] = Vec3.Missing;
+        frame.Provenance[i] = SampleProvenance.Unavailable;
+        frame.SdMetres[i] = float.NaN;
+        if (ctx.TrackedArray[i])
+        {
+            // Past the horizon: stop guessing.
+            ctx.TrackedArray[i] = false;
+            _runs.Clear(i);
+            _sampler.Clear(i);
+            ctx.AddEvent(RepairEventKind.HorizonExceeded, i, -1, (int)(_tick - _lastMeasuredTick[i]));
+        }
+    }
+}

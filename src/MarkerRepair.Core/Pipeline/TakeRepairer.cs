@@ -1,0 +1,272 @@
+using MarkerRepair.Core.Filtering;
+using MarkerRepair.Core.Frames;
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Pipeline;
+
+/// <summary>
+/// Repairs a whole <see cref="Take"/> (what the <c>repair</c> and <c>evaluate</c> verbs call).
+/// <list type="bullet">
+/// <item><see cref="RepairMode.Realtime"/>: replays the take frame by frame through one
+/// <see cref="RepairSession"/>, exactly as a live stream would run: strictly causal, the output of frame t
+/// depends only on frames up to t (repairing the first k frames gives the first k frames of the whole).</item>
+/// <item><see cref="RepairMode.Offline"/>: <b>currently the realtime pass plus Rauch-Tung-Striebel gap
+/// filling</b>, until rigid bodies land: the realtime pass decides which measurements are good (jumps,
+/// swaps); runs of rejections that turned out to be real motion get their measurements back; then each
+/// marker's accepted measurements are smoothed forward and backward (<see cref="RtsGapSmoother"/>), and every
+/// gap and rejected sample takes the smoother's estimate when it is more certain than the realtime one.
+/// Measured clean samples still pass through unchanged (unless <see cref="RepairOptions.SmoothMeasured"/>).</item>
+/// </list>
+/// Thread-safe in the sense that calls share nothing; the input take is only read.
+/// </summary>
+public static class TakeRepairer
+{
+    /// <summary>Velocity fade time constant of the offline smoother, seconds (the realtime one is an option).</summary>
+    internal const double SmootherFadeSeconds = 1.0;
+
+    /// <summary>Time constant of the mean velocity the offline smoother's velocity fades to, seconds.</summary>
+    internal const double SmootherMeanVelocitySeconds = 1.0;
+
+    /// <summary>Repairs <paramref name="input"/> in the mode of <paramref name="options"/>.</summary>
+    /// <param name="input">The take (positions in metres; not modified).</param>
+    /// <param name="options">Tunables and <see cref="RepairOptions.Mode"/>.</param>
+    /// <param name="progress">Receives the fraction done, 0 to 1, about a hundred times (on the calling thread).</param>
+    /// <param name="stageFactory">Builds the stages (rigid bodies, skeleton) for this take's session; null for the filter alone.
+    /// Offline mode may use the whole take to calibrate them; realtime stages must only learn causally.</param>
+    public static RepairResult Repair(
+        Take input,
+        RepairOptions options,
+        IProgress<double>? progress = null,
+        Func<Take, IReadOnlyList<IFrameStage>>? stageFactory = null)
+    {
+        ArgumentNullException.ThrowIfNull(input);
+        ArgumentNullException.ThrowIfNull(options);
+        options.Validate();
+        var offline = options.Mode == RepairMode.Offline;
+        // Offline smooths measured samples itself (from the raw measurements), so the pass runs unsmoothed.
+        var passOptions = offline && options.SmoothMeasured ? options with { SmoothMeasured = false } : options;
+        var stages = stageFactory?.Invoke(input);
+        var session = new RepairSession(input.MarkerNames, input.FrameRateHz, passOptions, stages);
+
+        var n = input.MarkerCount;
+        var frames = input.FrameCount;
+        var output = input.Clone();
+        var positions = output.Positions;
+        var provenance = output.EnsureProvenance();
+        var residuals = output.EnsureResiduals();
+        var inputResiduals = input.Residuals;
+        var events = new List<RepairEvent>();
+        var accepted = offline ? new bool[positions.Length] : null;
+        var realtimeSd = offline ? new float[positions.Length] : null;
+        var frame = session.CreateFrame(0);
+        var reportEvery = Math.Max(1, frames / 100);
+        var passShare = offline ? 0.7 : 1.0;
+
+        for (var f = 0; f < frames; f++)
+        {
+            frame.FrameNumber = input.FirstFrame + (long)f;
+            frame.TimestampSeconds = f / input.FrameRateHz;
+            frame.ClearAnonymous();
+            var baseIndex = f * n;
+            for (var m = 0; m < n; m++)
+            {
+                var p = input.Positions[baseIndex + m];
+                if (p.IsValid)
+                {
+                    frame.SetMeasured(m, p, inputResiduals is null ? float.NaN : inputResiduals[baseIndex + m]);
+                }
+                else
+                {
+                    frame.SetMissing(m);
+                }
+            }
+
+            session.Process(frame);
+
+            var status = session.Context.Status;
+            for (var m = 0; m < n; m++)
+            {
+                var idx = baseIndex + m;
+                var prov = frame.Provenance[m];
+                positions[idx] = frame.Positions[m];
+                provenance[idx] = prov;
+                residuals[idx] = prov switch
+                {
+                    SampleProvenance.Measured => inputResiduals is null ? float.NaN : inputResiduals[idx],
+                    SampleProvenance.Unavailable => float.NaN,
+                    _ => frame.SdMetres[m],
+                };
+                if (accepted is not null)
+                {
+                    accepted[idx] = status[m] is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped;
+                    realtimeSd![idx] = frame.SdMetres[m];
+                }
+            }
+            foreach (var e in session.Events)
+            {
+                events.Add(e);
+            }
+            if (progress is not null && (f % reportEvery == 0))
+            {
+                progress.Report(passShare * f / Math.Max(1, frames));
+            }
+        }
+
+        if (offline)
+        {
+            RestoreReacquiredRuns(input, output, accepted!, events);
+            RejectLateJumps(input, output, accepted!, realtimeSd!, events);
+            FillFromSmoother(input, output, accepted!, realtimeSd!, options, progress, passShare);
+        }
+        progress?.Report(1.0);
+        return new RepairResult(output, options.Mode, Count(input, output), events, session.DroppedEventCount);
+    }
+
+    /// <summary>A rejected run later accepted as real motion was real: give its samples their measurements back.</summary>
+    private static void RestoreReacquiredRuns(Take input, Take output, bool[] accepted, List<RepairEvent> events)
+    {
+        var n = input.MarkerCount;
+        var provenance = output.Provenance!;
+        var residuals = output.Residuals!;
+        foreach (var e in events)
+        {
+            if (e.Kind != RepairEventKind.Reacquired || e.Marker < 0)
+            {
+                continue;
+            }
+            var last = (int)(e.FrameNumber - input.FirstFrame);
+            for (var f = Math.Max(0, last - e.Frames + 1); f < last; f++)
+            {
+                var idx = f * n + e.Marker;
+                var p = input.Positions[idx];
+                if (!p.IsValid || provenance[idx] != SampleProvenance.Corrected || accepted[idx])
+                {
+                    continue;
+                }
+                output.Positions[idx] = p;
+                provenance[idx] = SampleProvenance.Measured;
+                residuals[idx] = input.Residuals is null ? float.NaN : input.Residuals[idx];
+                accepted[idx] = true;
+            }
+        }
+    }
+
+    /// <summary>A jump recognised late passed through in realtime: offline treats its samples as rejected.</summary>
+    private static void RejectLateJumps(Take input, Take output, bool[] accepted, float[] realtimeSd, List<RepairEvent> events)
+    {
+        var n = input.MarkerCount;
+        var provenance = output.Provenance!;
+        foreach (var e in events)
+        {
+            if (e.Kind != RepairEventKind.LateJump || e.Marker < 0)
+            {
+                continue;
+            }
+            var now = (int)(e.FrameNumber - input.FirstFrame);
+            for (var f = Math.Max(0, now - e.Frames); f < now; f++)
+            {
+                var idx = f * n + e.Marker;
+                if (accepted[idx] && provenance[idx] == SampleProvenance.Measured)
+                {
+                    // No realtime estimate: the smoother's replaces it, or the measurement stays.
+                    accepted[idx] = false;
+                    realtimeSd[idx] = float.PositiveInfinity;
+                }
+            }
+        }
+    }
+
+    private static void FillFromSmoother(Take input, Take output, bool[] accepted, float[] realtimeSd, RepairOptions options, IProgress<double>? progress, double passShare)
+    {
+        var n = input.MarkerCount;
+        var frames = input.FrameCount;
+        // The smoother sees both ends of a gap, so it may trust the velocity for longer than the realtime
+        // filter, which only guards against extrapolating one end for ever: its velocity fades over
+        // SmootherFadeSeconds towards the marker's mean velocity over SmootherMeanVelocitySeconds (a walking
+        // subject's progression). Measured against 0.15 s, 0.5 s, 2 s and no fade, and mean velocity off or
+        // 2 s, on the tennis serve (50 Hz) and a 120 Hz walking take: the best overall.
+        var settings = options.ToKalmanSettings() with
+        {
+            CoastTauSeconds = SmootherFadeSeconds,
+            MeanVelocitySeconds = SmootherMeanVelocitySeconds,
+        };
+        var smoother = new RtsGapSmoother(frames, input.FrameRateHz, settings, options.MaxGapFrames);
+        var series = new Vec3[frames];
+        var smoothed = new Vec3[frames];
+        var sd = new float[frames];
+        var positions = output.Positions;
+        var provenance = output.Provenance!;
+        var residuals = output.Residuals!;
+        var maxSd = options.MaxSdMetres;
+        for (var m = 0; m < n; m++)
+        {
+            for (var f = 0; f < frames; f++)
+            {
+                var idx = f * n + m;
+                series[f] = accepted[idx] ? positions[idx] : Vec3.Missing;
+            }
+            smoother.Smooth(series, smoothed, sd);
+            for (var f = 0; f < frames; f++)
+            {
+                var idx = f * n + m;
+                if (accepted[idx])
+                {
+                    if (options.SmoothMeasured && smoothed[f].IsValid)
+                    {
+                        positions[idx] = smoothed[f];
+                        provenance[idx] = SampleProvenance.Smoothed;
+                        residuals[idx] = sd[f];
+                    }
+                    continue;
+                }
+                // The smoother supersedes the realtime filter's own estimate; a later stage's estimate (rigid
+                // body, skeleton) stays when it is more certain.
+                var rtsOk = smoothed[f].IsValid && sd[f] <= maxSd;
+                var stageEstimate = provenance[idx] is SampleProvenance.RigidBody or SampleProvenance.Skeleton
+                    && !float.IsPositiveInfinity(realtimeSd[idx]);
+                if (rtsOk && (!stageEstimate || !(realtimeSd[idx] <= sd[f])))
+                {
+                    positions[idx] = smoothed[f];
+                    provenance[idx] = input.Positions[idx].IsValid ? SampleProvenance.Corrected : SampleProvenance.Predicted;
+                    residuals[idx] = sd[f];
+                }
+            }
+            progress?.Report(passShare + (1 - passShare) * (m + 1) / Math.Max(1, n));
+        }
+    }
+
+    private static MarkerRepairCounts[] Count(Take input, Take output)
+    {
+        var n = input.MarkerCount;
+        var counts = new MarkerRepairCounts[n];
+        var provenance = output.Provenance!;
+        for (var m = 0; m < n; m++)
+        {
+            int measured = 0, filled = 0, corrected = 0, unavailable = 0;
+            for (var f = 0; f < input.FrameCount; f++)
+            {
+                var idx = f * n + m;
+                var prov = provenance[idx];
+                if (prov == SampleProvenance.Unavailable)
+                {
+                    unavailable++;
+                }
+                else if (!input.Positions[idx].IsValid)
+                {
+                    filled++;
+                }
+                else if (prov is SampleProvenance.Measured or SampleProvenance.Smoothed)
+                {
+                    measured++;
+                }
+                else
+                {
+                    corrected++;
+                }
+            }
+            counts[m] = new MarkerRepairCounts(input.MarkerNames[m], measured, filled, corrected, unavailable);
+        }
+        return counts;
+    }
+}
