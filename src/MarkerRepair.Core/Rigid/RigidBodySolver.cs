@@ -1,0 +1,559 @@
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Model;
+
+namespace MarkerRepair.Core.Rigid;
+
+/// <summary>
+/// Per-frame rigid-body tracking for the segments of a <see cref="BodyModel"/>: each segment is fitted
+/// by <see cref="HornSolver"/> to its trusted markers (weighted by confidence; a segment with fewer than
+/// three is completed by its parent's joint centre, the filter's predictions and its rotation prior),
+/// markers further from their template prediction than k x spread (+ a floor) are flagged as
+/// mis-tracks and left out of the fit (leave-one-out), every marker's template prediction is computed,
+/// and the joint centres. Markers whose model position is unknown are learned from tracked frames.
+/// Segments are solved parents first. Positions in metres in the layout's marker order. All storage is
+/// preallocated: <see cref="Solve"/> allocates nothing. Not thread-safe.
+/// </summary>
+internal sealed class RigidBodySolver
+{
+    private readonly RigidBodySolverOptions _options;
+    private readonly int _layoutCount;
+
+    // Per segment.
+    private readonly int[] _start;
+    private readonly int[] _count;
+    private readonly int[] _parentSegment;
+    private readonly int[] _parentJoint;
+    private readonly int[] _order;
+    private readonly RigidTransform[] _pose;
+    private readonly SegmentFitQuality[] _quality;
+    private readonly double[] _rms;
+    private readonly int[] _used;
+    private readonly Quat[] _lastRotation;
+    private readonly int[] _lastAge;
+    private readonly Quat[] _relative;
+    private readonly double[] _radius;
+    private readonly int[] _framesSinceFull;
+
+    // Per model marker (flat, segment by segment).
+    private readonly int[] _slot;
+    private readonly Vec3[] _template;
+    private readonly double[] _spread;
+    private readonly Vec3[] _learnMean;
+    private readonly double[] _learnM2;
+    private readonly int[] _learnCount;
+
+    // Per joint.
+    private readonly int[] _jointParent;
+    private readonly int[] _jointChild;
+    private readonly Vec3[] _centreInParent;
+    private readonly Vec3[] _centreInChild;
+    private readonly Vec3[] _jointCentre;
+
+    // Per layout marker.
+    private readonly int[] _segmentOfSlot;
+    private readonly int[] _modelIndexOfSlot;
+    private readonly Vec3[] _predicted;
+    private readonly double[] _deviation;
+    private readonly bool[] _misTracked;
+
+    // Scratch for one segment's fit.
+    private readonly Vec3[] _fitTemplate;
+    private readonly Vec3[] _fitMeasured;
+    private readonly double[] _fitWeight;
+    private readonly int[] _fitModelIndex;
+
+    /// <summary>Creates a solver for <paramref name="model"/> on a frame layout with the given marker labels
+    /// (model markers absent from the layout are ignored; layout markers absent from the model are left alone).</summary>
+    public RigidBodySolver(BodyModel model, IReadOnlyList<string> layoutMarkerNames, RigidBodySolverOptions? options = null)
+    {
+        ArgumentNullException.ThrowIfNull(model);
+        ArgumentNullException.ThrowIfNull(layoutMarkerNames);
+        _options = options ?? RigidBodySolverOptions.Default;
+        Model = model;
+        _layoutCount = layoutMarkerNames.Count;
+        var slotOf = new Dictionary<string, int>(StringComparer.Ordinal);
+        for (var i = 0; i < layoutMarkerNames.Count; i++)
+        {
+            slotOf.TryAdd(layoutMarkerNames[i], i);
+        }
+        var segments = model.Segments.Count;
+        SegmentCount = segments;
+        _start = new int[segments];
+        _count = new int[segments];
+        _parentSegment = (int[])model.ParentSegment.Clone();
+        _parentJoint = (int[])model.ParentJoint.Clone();
+        _order = (int[])model.Order.Clone();
+        _pose = new RigidTransform[segments];
+        _quality = new SegmentFitQuality[segments];
+        _rms = new double[segments];
+        _used = new int[segments];
+        _lastRotation = new Quat[segments];
+        _lastAge = new int[segments];
+        _relative = new Quat[segments];
+        _radius = new double[segments];
+        _framesSinceFull = new int[segments];
+        var total = 0;
+        var largest = 0;
+        foreach (var s in model.Segments)
+        {
+            total += s.Markers.Count;
+            largest = Math.Max(largest, s.Markers.Count);
+        }
+        _slot = new int[total];
+        _template = new Vec3[total];
+        _spread = new double[total];
+        _learnMean = new Vec3[total];
+        _learnM2 = new double[total];
+        _learnCount = new int[total];
+        _segmentOfSlot = new int[_layoutCount];
+        _modelIndexOfSlot = new int[_layoutCount];
+        Array.Fill(_segmentOfSlot, -1);
+        Array.Fill(_modelIndexOfSlot, -1);
+        var k = 0;
+        for (var s = 0; s < segments; s++)
+        {
+            _start[s] = k;
+            _count[s] = model.Segments[s].Markers.Count;
+            foreach (var m in model.Segments[s].Markers)
+            {
+                _slot[k] = slotOf.TryGetValue(m.Name, out var slot) ? slot : -1;
+                _template[k] = m.LocalPositionMetres;
+                _spread[k] = double.IsNaN(m.SpreadMetres) ? _options.DefaultSpreadMetres : m.SpreadMetres;
+                if (_slot[k] >= 0)
+                {
+                    _segmentOfSlot[_slot[k]] = s;
+                    _modelIndexOfSlot[_slot[k]] = k;
+                }
+                k++;
+            }
+            double r2 = 0;
+            var nr = 0;
+            foreach (var m in model.Segments[s].Markers)
+            {
+                if (m.LocalPositionMetres.IsValid)
+                {
+                    r2 += m.LocalPositionMetres.LengthSquared;
+                    nr++;
+                }
+            }
+            _radius[s] = nr > 0 ? Math.Sqrt(r2 / nr) : 0.05;
+        }
+        var joints = model.Joints.Count;
+        _jointParent = new int[joints];
+        _jointChild = new int[joints];
+        _centreInParent = new Vec3[joints];
+        _centreInChild = new Vec3[joints];
+        _jointCentre = new Vec3[joints];
+        for (var j = 0; j < joints; j++)
+        {
+            _jointParent[j] = model.IndexOfSegment(model.Joints[j].Parent);
+            _jointChild[j] = model.IndexOfSegment(model.Joints[j].Child);
+            _centreInParent[j] = model.Joints[j].CentreInParentMetres;
+            _centreInChild[j] = model.Joints[j].CentreInChildMetres;
+        }
+        // Room for a segment's markers, its joints and one prediction per marker.
+        var scratch = 2 * largest + joints + 1;
+        _fitTemplate = new Vec3[scratch];
+        _fitMeasured = new Vec3[scratch];
+        _fitWeight = new double[scratch];
+        _fitModelIndex = new int[scratch];
+        _predicted = new Vec3[_layoutCount];
+        _deviation = new double[_layoutCount];
+        _misTracked = new bool[_layoutCount];
+        Reset();
+    }
+
+    public BodyModel Model { get; }
+
+    public int SegmentCount { get; }
+
+    public int LayoutMarkerCount => _layoutCount;
+
+    /// <summary>Per segment its pose this frame (segment frame to the take's), Missing when not tracked.</summary>
+    public ReadOnlySpan<RigidTransform> Poses => _pose;
+
+    /// <summary>Per segment how it was posed this frame.</summary>
+    public ReadOnlySpan<SegmentFitQuality> Quality => _quality;
+
+    /// <summary>Per segment the RMS residual of its fit over the markers kept, metres (NaN when not tracked).</summary>
+    public ReadOnlySpan<double> RmsResidualMetres => _rms;
+
+    /// <summary>Per segment how many measured markers its fit used.</summary>
+    public ReadOnlySpan<int> MarkersUsed => _used;
+
+    /// <summary>Per layout marker its template prediction from its tracked segment, metres; Missing otherwise.</summary>
+    public ReadOnlySpan<Vec3> Predicted => _predicted;
+
+    /// <summary>Per layout marker: distance from the measurement to its template prediction, metres (NaN if either is missing).</summary>
+    public ReadOnlySpan<double> DeviationMetres => _deviation;
+
+    /// <summary>Per layout marker: flagged this frame as a mis-track (measured, but too far from its segment's template).</summary>
+    public ReadOnlySpan<bool> MisTracked => _misTracked;
+
+    /// <summary>Per model joint its centre this frame, metres (mean of the two segments' placements where both are tracked); Missing when neither is.</summary>
+    public ReadOnlySpan<Vec3> JointCentres => _jointCentre;
+
+    /// <summary>Per segment: frames since it was last fitted from three or more markers (0 when it is now).</summary>
+    public ReadOnlySpan<int> FramesSinceFull => _framesSinceFull;
+
+    /// <summary>Per layout marker its segment index, or -1.</summary>
+    public ReadOnlySpan<int> SegmentOfMarker => _segmentOfSlot;
+
+    internal ReadOnlySpan<int> ParentSegment => _parentSegment;
+
+    internal ReadOnlySpan<int> ParentJoint => _parentJoint;
+
+    internal ReadOnlySpan<int> Order => _order;
+
+    internal ReadOnlySpan<int> JointParent => _jointParent;
+
+    internal ReadOnlySpan<int> JointChild => _jointChild;
+
+    internal ReadOnlySpan<Vec3> CentreInParent => _centreInParent;
+
+    internal ReadOnlySpan<Vec3> CentreInChild => _centreInChild;
+
+    /// <summary>Model markers of a segment: start index into the flat model-marker arrays.</summary>
+    internal int MarkerStart(int segment) => _start[segment];
+
+    internal int MarkerCount(int segment) => _count[segment];
+
+    internal int SlotOfModelMarker(int modelMarker) => _slot[modelMarker];
+
+    internal Vec3 TemplateOf(int modelMarker) => _template[modelMarker];
+
+    internal double SpreadOf(int modelMarker) => _spread[modelMarker];
+
+    /// <summary>Per layout marker its spread (metres), NaN for markers not in the model.</summary>
+    public double SpreadOfMarker(int slot) => _modelIndexOfSlot[slot] < 0 ? double.NaN : _spread[_modelIndexOfSlot[slot]];
+
+    /// <summary>Per layout marker its template (segment-frame) position, Missing for markers not in the model or not yet learned.</summary>
+    public Vec3 TemplateOfMarker(int slot) => _modelIndexOfSlot[slot] < 0 ? Vec3.Missing : _template[_modelIndexOfSlot[slot]];
+
+    /// <summary>The rotation prior a segment would use this frame (after its parent is solved).</summary>
+    internal Quat LastRotation(int segment) => _lastAge[segment] <= _options.PriorMaxAgeFrames ? _lastRotation[segment] : Quat.Missing;
+
+    /// <summary>The last known rotation of a segment relative to its parent, Missing when never seen together.</summary>
+    internal Quat RelativeToParent(int segment) => _relative[segment];
+
+    /// <summary>Forgets the priors and learned markers' partial statistics.</summary>
+    public void Reset()
+    {
+        Array.Fill(_pose, RigidTransform.Missing);
+        Array.Fill(_quality, SegmentFitQuality.None);
+        Array.Fill(_rms, double.NaN);
+        Array.Clear(_used);
+        Array.Fill(_lastRotation, Quat.Missing);
+        Array.Fill(_lastAge, int.MaxValue / 2);
+        Array.Fill(_framesSinceFull, int.MaxValue / 2);
+        Array.Fill(_relative, Quat.Missing);
+        Array.Fill(_predicted, Vec3.Missing);
+        Array.Fill(_deviation, double.NaN);
+        Array.Clear(_misTracked);
+        Array.Fill(_jointCentre, Vec3.Missing);
+        Array.Clear(_learnCount);
+        Array.Clear(_learnM2);
+        Array.Fill(_learnMean, Vec3.Zero);
+    }
+
+    /// <summary>
+    /// Solves one frame.
+    /// </summary>
+    /// <param name="measured">Per layout marker its measurement, metres; Missing where none.</param>
+    /// <param name="weights">Per layout marker its confidence (0 = not trusted); empty for 1 wherever measured.</param>
+    /// <param name="predicted">Per layout marker a prediction (the filter's), used only to complete a segment with fewer
+    /// than three trusted markers; empty for none.</param>
+    /// <param name="predictedWeights">Weights of the predictions (small: 0.05 to 0.3); empty with <paramref name="predicted"/>.</param>
+    public void Solve(ReadOnlySpan<Vec3> measured, ReadOnlySpan<double> weights, ReadOnlySpan<Vec3> predicted, ReadOnlySpan<double> predictedWeights)
+    {
+        if (measured.Length != _layoutCount || (!weights.IsEmpty && weights.Length != _layoutCount)
+            || (!predicted.IsEmpty && (predicted.Length != _layoutCount || predictedWeights.Length != _layoutCount)))
+        {
+            throw new ArgumentException($"spans must have one entry per layout marker ({_layoutCount})", nameof(measured));
+        }
+        Array.Fill(_predicted, Vec3.Missing);
+        Array.Fill(_deviation, double.NaN);
+        Array.Clear(_misTracked);
+        foreach (var s in _order)
+        {
+            SolveSegment(s, measured, weights, predicted, predictedWeights);
+        }
+        for (var s = 0; s < SegmentCount; s++)
+        {
+            _framesSinceFull[s] = _quality[s] == SegmentFitQuality.Full ? 0 : Math.Min(_framesSinceFull[s] + 1, int.MaxValue / 2);
+            if (_quality[s] != SegmentFitQuality.None)
+            {
+                _lastRotation[s] = _pose[s].Rotation;
+                _lastAge[s] = 0;
+                var p = _parentSegment[s];
+                if (p >= 0 && _quality[p] != SegmentFitQuality.None && (_quality[s] == SegmentFitQuality.Full || _quality[p] == SegmentFitQuality.Full))
+                {
+                    _relative[s] = _pose[p].Rotation.Conjugate() * _pose[s].Rotation;
+                }
+            }
+            else if (_lastAge[s] < int.MaxValue / 2)
+            {
+                _lastAge[s]++;
+            }
+        }
+        for (var j = 0; j < _jointCentre.Length; j++)
+        {
+            var p = _jointParent[j];
+            var c = _jointChild[j];
+            var hasP = _quality[p] != SegmentFitQuality.None;
+            var hasC = _quality[c] != SegmentFitQuality.None;
+            _jointCentre[j] = hasP && hasC
+                ? 0.5 * (_pose[p].Apply(_centreInParent[j]) + _pose[c].Apply(_centreInChild[j]))
+                : hasP ? _pose[p].Apply(_centreInParent[j]) : hasC ? _pose[c].Apply(_centreInChild[j]) : Vec3.Missing;
+        }
+    }
+
+    private void SolveSegment(int s, ReadOnlySpan<Vec3> measured, ReadOnlySpan<double> weights, ReadOnlySpan<Vec3> predicted, ReadOnlySpan<double> predictedWeights)
+    {
+        _pose[s] = RigidTransform.Missing;
+        _quality[s] = SegmentFitQuality.None;
+        _rms[s] = double.NaN;
+        _used[s] = 0;
+        var n = 0;
+        var start = _start[s];
+        var end = start + _count[s];
+        for (var k = start; k < end; k++)
+        {
+            var slot = _slot[k];
+            if (slot < 0 || !_template[k].IsValid)
+            {
+                continue;
+            }
+            var w = weights.IsEmpty ? 1.0 : weights[slot];
+            var b = measured[slot];
+            if (!(w > 0) || !b.IsValid)
+            {
+                continue;
+            }
+            _fitTemplate[n] = _template[k];
+            _fitMeasured[n] = b;
+            _fitWeight[n] = w;
+            _fitModelIndex[n] = k;
+            n++;
+        }
+        var measuredCount = n;
+
+        // Completion for a segment short of markers: the parent's joint centre (kept at weight 0 until
+        // needed, so that leave-one-out can use it), then predictions.
+        var parent = _parentSegment[s];
+        var prior = Quat.Missing;
+        if (parent >= 0 && _quality[parent] != SegmentFitQuality.None && _relative[s].IsValid)
+        {
+            prior = _pose[parent].Rotation * _relative[s];
+        }
+        else if (_lastAge[s] <= _options.PriorMaxAgeFrames)
+        {
+            prior = _lastRotation[s];
+        }
+        else if (parent >= 0 && _quality[parent] != SegmentFitQuality.None)
+        {
+            prior = _pose[parent].Rotation;
+        }
+        else
+        {
+            // Nothing known yet: any twist will do as long as it is kept from frame to frame.
+            prior = Quat.Identity;
+        }
+        var jointEntry = -1;
+        if (parent >= 0 && _quality[parent] != SegmentFitQuality.None)
+        {
+            var j = _parentJoint[s];
+            jointEntry = n;
+            _fitTemplate[n] = _centreInChild[j];
+            _fitMeasured[n] = _pose[parent].Apply(_centreInParent[j]);
+            _fitWeight[n] = measuredCount < 3 ? _options.JointWeight : 0;
+            _fitModelIndex[n] = -1;
+            n++;
+        }
+        // Children are solved after their parent: their previous frame's Full pose places their joint
+        // (one frame old) for a parent short of markers.
+        if (measuredCount < 3)
+        {
+            for (var j = 0; j < _jointChild.Length; j++)
+            {
+                var c = _jointChild[j];
+                if (_jointParent[j] != s || _quality[c] != SegmentFitQuality.Full)
+                {
+                    continue;
+                }
+                _fitTemplate[n] = _centreInParent[j];
+                _fitMeasured[n] = _pose[c].Apply(_centreInChild[j]);
+                _fitWeight[n] = 0.5 * _options.JointWeight;
+                _fitModelIndex[n] = -1;
+                n++;
+            }
+        }
+
+        // Predictions only when nothing else fixes the pose: a filter prediction deep in a gap drifts.
+        if (n < 3 && !prior.IsValid && !predicted.IsEmpty)
+        {
+            for (var k = start; k < end; k++)
+            {
+                var slot = _slot[k];
+                if (slot < 0 || !_template[k].IsValid || !predicted[slot].IsValid || !(predictedWeights[slot] > 0) || (measured[slot].IsValid && (weights.IsEmpty || weights[slot] > 0)))
+                {
+                    continue;
+                }
+                _fitTemplate[n] = _template[k];
+                _fitMeasured[n] = predicted[slot];
+                _fitWeight[n] = predictedWeights[slot];
+                _fitModelIndex[n] = -1;
+                n++;
+            }
+        }
+        if (measuredCount == 0)
+        {
+            return;
+        }
+
+        var hornOptions = HornOptions.WithPrior(prior);
+
+        var template = _fitTemplate.AsSpan(0, n);
+        var points = _fitMeasured.AsSpan(0, n);
+        var w8 = _fitWeight.AsSpan(0, n);
+        if (!HornSolver.TrySolve(template, points, w8, hornOptions, out var fit))
+        {
+            return;
+        }
+
+        // Mis-tracks: leave one out while a measured marker is outside its allowance. Candidates that
+        // leave every other marker within its allowance win; among them the one with the smallest
+        // residual plus the rotation jump from the prior (two-point fits always fit, the prior tells).
+        // Outliers can only be told apart with redundancy: three or more measured markers.
+        var removed = 0;
+        while (measuredCount >= 3 && WorstViolation(fit.Pose, measuredCount) > 0)
+        {
+            if (measuredCount - removed - 1 < 3 && jointEntry >= 0)
+            {
+                _fitWeight[jointEntry] = _options.JointWeight;
+            }
+            var bestIndex = -1;
+            var bestScore = double.PositiveInfinity;
+            var bestConsistent = false;
+            HornFit bestFit = default;
+            for (var e = 0; e < measuredCount; e++)
+            {
+                if (_fitWeight[e] == 0)
+                {
+                    continue;
+                }
+                var saved = _fitWeight[e];
+                _fitWeight[e] = 0;
+                if (HornSolver.TrySolve(template, points, w8, hornOptions, out var trial))
+                {
+                    var violation = WorstViolation(trial.Pose, measuredCount);
+                    var consistent = violation <= 0;
+                    var score = consistent
+                        ? trial.RmsResidualMetres + (prior.IsValid ? Angle(trial.Pose.Rotation, prior) * _radius[s] : 0)
+                        : violation;
+                    if ((consistent && !bestConsistent) || (consistent == bestConsistent && score < bestScore))
+                    {
+                        bestScore = score;
+                        bestIndex = e;
+                        bestConsistent = consistent;
+                        bestFit = trial;
+                    }
+                }
+                _fitWeight[e] = saved;
+            }
+            if (bestIndex < 0)
+            {
+                ClearFlags(measuredCount);
+                return; // cannot tell which marker is wrong
+            }
+            _fitWeight[bestIndex] = 0;
+            _misTracked[_slot[_fitModelIndex[bestIndex]]] = true;
+            removed++;
+            fit = bestFit;
+            if (measuredCount - removed <= 0)
+            {
+                ClearFlags(measuredCount);
+                return;
+            }
+        }
+        if (fit.RmsResidualMetres > _options.MaxFitRmsMetres)
+        {
+            ClearFlags(measuredCount);
+            return;
+        }
+
+        _pose[s] = fit.Pose;
+        var kept = measuredCount - removed;
+        _used[s] = kept;
+        _quality[s] = kept >= 3 && !fit.UsedPrior ? SegmentFitQuality.Full : SegmentFitQuality.Partial;
+        _rms[s] = fit.RmsResidualMetres;
+        for (var k = start; k < end; k++)
+        {
+            var slot = _slot[k];
+            if (slot < 0)
+            {
+                continue;
+            }
+            if (_template[k].IsValid)
+            {
+                _predicted[slot] = fit.Pose.Apply(_template[k]);
+                if (measured[slot].IsValid)
+                {
+                    _deviation[slot] = (measured[slot] - _predicted[slot]).Length;
+                }
+            }
+            else if (_quality[s] == SegmentFitQuality.Full && measured[slot].IsValid && (weights.IsEmpty || weights[slot] > 0))
+            {
+                Learn(k, fit.Pose.ApplyInverse(measured[slot]));
+            }
+        }
+    }
+
+    /// <summary>The largest excess of a measured marker's deviation over its allowance (negative: all within).</summary>
+    private double WorstViolation(RigidTransform pose, int measuredCount)
+    {
+        var worst = double.NegativeInfinity;
+        for (var e = 0; e < measuredCount; e++)
+        {
+            if (_fitWeight[e] == 0)
+            {
+                continue;
+            }
+            var k = _fitModelIndex[e];
+            var allowance = _options.MisTrackSpreads * _spread[k] + _options.MisTrackFloorMetres;
+            var excess = (pose.Apply(_fitTemplate[e]) - _fitMeasured[e]).Length - allowance;
+            if (excess > worst)
+            {
+                worst = excess;
+            }
+        }
+        return worst;
+    }
+
+    private static double Angle(Quat a, Quat b)
+    {
+        var r = a.Conjugate() * b;
+        return 2 * Math.Atan2(Math.Sqrt(r.X * r.X + r.Y * r.Y + r.Z * r.Z), Math.Abs(r.W));
+    }
+
+    private void ClearFlags(int measuredCount)
+    {
+        for (var e = 0; e < measuredCount; e++)
+        {
+            _misTracked[_slot[_fitModelIndex[e]]] = false;
+        }
+    }
+
+    private void Learn(int k, Vec3 local)
+    {
+        var n = ++_learnCount[k];
+        var delta = local - _learnMean[k];
+        _learnMean[k] += delta / n;
+        _learnM2[k] += Vec3.Dot(delta, local - _learnMean[k]);
+        if (n >= _options.LearnSamples)
+        {
+            _template[k] = _learnMean[k];
+            _spread[k] = Math.Max(Math.Sqrt(_learnM2[k] / n), 0.0005);
+        }
+    }
+}

@@ -1,0 +1,204 @@
+using MarkerRepair.Core.Frames;
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Model;
+using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Rigid;
+
+/// <summary>
+/// The rigid-body stage (<see cref="FrameStagePoint.RigidBody"/>): fits every segment of a
+/// <see cref="BodyModel"/> by Horn to the markers the detect stage accepted (a segment short of markers
+/// is completed by its parent's joint, the filter's predictions and its rotation prior), rejects
+/// measurements further from their template than the calibrated spread allows (mis-tracks), and offers
+/// each missing or rejected marker of a tracked segment its template position with a standard deviation
+/// from its spread and the fit's residual (provenance <see cref="SampleProvenance.RigidBody"/>). After
+/// each frame the segment poses, tracked flags, mean marker errors and joint centres are readable here
+/// (metres, the source's axes). Allocation-free per frame; not thread-safe (one session's thread).
+/// </summary>
+public sealed class RigidBodyStage : IFrameStage
+{
+    private readonly RigidBodyStageOptions _options;
+    private readonly RigidBodySolver _solver;
+    private readonly string[] _segmentNames;
+    private readonly Vec3[] _measured;
+    private readonly double[] _weights;
+    private readonly Vec3[] _predicted;
+    private readonly double[] _predictedWeights;
+    private readonly bool[] _tracked;
+    private readonly double[] _lastDeviation;
+    private readonly bool[] _lastRejected;
+
+    /// <summary>Creates the stage for a model and a session's marker layout.</summary>
+    /// <param name="model">The body model (markers matched to the layout by label; others are ignored).</param>
+    /// <param name="markerNames">The session's marker labels, in slot order.</param>
+    /// <param name="options">Tunables, or null for the defaults.</param>
+    public RigidBodyStage(BodyModel model, IReadOnlyList<string> markerNames, RigidBodyStageOptions? options = null)
+    {
+        ArgumentNullException.ThrowIfNull(model);
+        ArgumentNullException.ThrowIfNull(markerNames);
+        _options = options ?? RigidBodyStageOptions.Default;
+        _solver = new RigidBodySolver(model, markerNames, _options.ToSolverOptions());
+        _segmentNames = new string[model.Segments.Count];
+        for (var s = 0; s < _segmentNames.Length; s++)
+        {
+            _segmentNames[s] = model.Segments[s].Name;
+        }
+        var n = markerNames.Count;
+        _measured = new Vec3[n];
+        _weights = new double[n];
+        _predicted = new Vec3[n];
+        _predictedWeights = new double[n];
+        _tracked = new bool[_segmentNames.Length];
+        _lastDeviation = new double[n];
+        _lastRejected = new bool[n];
+        Array.Fill(_lastDeviation, double.NaN);
+    }
+
+    /// <inheritdoc />
+    public FrameStagePoint Point => FrameStagePoint.RigidBody;
+
+    /// <summary>The options.</summary>
+    public RigidBodyStageOptions Options => _options;
+
+    /// <summary>The model.</summary>
+    public BodyModel Model => _solver.Model;
+
+    /// <summary>Segment names, in model order (the index of the spans below).</summary>
+    public IReadOnlyList<string> SegmentNames => _segmentNames;
+
+    /// <summary>Per segment its pose in the last frame (segment frame to the source's, metres); NaN when not tracked.</summary>
+    public ReadOnlySpan<RigidTransform> Poses => _solver.Poses;
+
+    /// <summary>Per segment: tracked from its own markers in the last frame.</summary>
+    public ReadOnlySpan<bool> Tracked => _tracked;
+
+    /// <summary>Per segment the RMS distance between its fitted template and the markers used, metres (Motive's
+    /// mean marker error); NaN when not tracked.</summary>
+    public ReadOnlySpan<double> MeanMarkerErrorMetres => _solver.RmsResidualMetres;
+
+    /// <summary>Per model joint its centre in the last frame, metres; NaN when neither segment was tracked.</summary>
+    public ReadOnlySpan<Vec3> JointCentres => _solver.JointCentres;
+
+    internal RigidBodySolver Solver => _solver;
+
+    /// <inheritdoc />
+    public void Process(MarkerFrame frame, RepairContext context)
+    {
+        ArgumentNullException.ThrowIfNull(frame);
+        ArgumentNullException.ThrowIfNull(context);
+        var status = context.Status;
+        var raw = context.Measurements;
+        var predicted = context.PredictedPositions;
+        var predictedSd = context.PredictedSdMetres;
+        var measurementSd = context.MeasurementSdMetres;
+        var maxPredictionWeight = _options.MaxPredictionWeight;
+        for (var i = 0; i < _measured.Length; i++)
+        {
+            if (IsAccepted(status[i]) && raw[i].IsValid)
+            {
+                _measured[i] = raw[i];
+                _weights[i] = 1;
+                _predicted[i] = Vec3.Missing;
+                _predictedWeights[i] = 0;
+            }
+            else
+            {
+                _measured[i] = Vec3.Missing;
+                _weights[i] = 0;
+                var sd = predictedSd[i];
+                _predicted[i] = predicted[i];
+                _predictedWeights[i] = predicted[i].IsValid && sd > 0 ? Math.Min(maxPredictionWeight, measurementSd * measurementSd / ((double)sd * sd)) : 0;
+            }
+        }
+        _solver.Solve(_measured, _weights, _predicted, _predictedWeights);
+
+        var quality = _solver.Quality;
+        for (var s = 0; s < _tracked.Length; s++)
+        {
+            _tracked[s] = quality[s] != SegmentFitQuality.None;
+        }
+        var segmentOf = _solver.SegmentOfMarker;
+        var templatePredicted = _solver.Predicted;
+        var misTracked = _solver.MisTracked;
+        for (var i = 0; i < _measured.Length; i++)
+        {
+            var s = segmentOf[i];
+            if (s < 0 || quality[s] == SegmentFitQuality.None)
+            {
+                continue;
+            }
+            if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres && IsSudden(i))
+            {
+                context.RejectMeasurement(i);
+                _lastRejected[i] = true;
+            }
+            if (IsAccepted(context.Status[i]) || !templatePredicted[i].IsValid)
+            {
+                continue;
+            }
+            var spread = _solver.SpreadOfMarker(i);
+            var rms = _solver.RmsResidualMetres[s];
+
+            var used = Math.Max(1, _solver.MarkersUsed[s]);
+            // The spread already holds the marker's own noise: the template prediction is at least as good.
+            var variance = (spread * spread + rms * rms / used) / 3;
+            var sd = Math.Max(Math.Sqrt(variance), MinSdMetres);
+            if (quality[s] == SegmentFitQuality.Partial)
+            {
+                // The unobserved twist drifts from its prior: the longer since a full fit, the less certain.
+                sd += _options.PartialFitSdMetres + _options.SkeletonSdGrowthMetresPerSecond * Math.Min(_solver.FramesSinceFull[s], 100_000) / context.FrameRateHz;
+            }
+            context.OfferEstimate(i, templatePredicted[i], sd, SampleProvenance.RigidBody);
+        }
+        RememberDeviations(context.Status);
+    }
+
+    /// <inheritdoc />
+    public void Reset()
+    {
+        _solver.Reset();
+        Array.Clear(_tracked);
+        Array.Fill(_lastDeviation, double.NaN);
+        Array.Clear(_lastRejected);
+    }
+
+    /// <summary>
+    /// A mis-track is sudden: a ghost or a wrong reconstruction jumps away from the template, while skin
+    /// motion and a template stretched past its calibrated poses drift there smoothly. Rejected when the
+    /// deviation grew by half the allowance since the previous frame, or the marker was rejected then.
+    /// </summary>
+    private bool IsSudden(int i)
+    {
+        var previous = _lastDeviation[i];
+        if (_lastRejected[i] || double.IsNaN(previous))
+        {
+            return true;
+        }
+        var allowance = _options.MisTrackSpreads * _solver.SpreadOfMarker(i) + _options.MisTrackFloorMetres;
+        return _solver.DeviationMetres[i] - previous > 0.5 * allowance;
+    }
+
+    private void RememberDeviations(ReadOnlySpan<MeasurementStatus> status)
+    {
+        var deviation = _solver.DeviationMetres;
+        for (var i = 0; i < _lastDeviation.Length; i++)
+        {
+            if (status[i] != MeasurementStatus.Rejected)
+            {
+                _lastRejected[i] = false;
+            }
+            // Keep the last deviation seen through frames where the marker or its segment is missing.
+            if (!double.IsNaN(deviation[i]) && !_lastRejected[i])
+            {
+                _lastDeviation[i] = deviation[i];
+            }
+        }
+    }
+
+    /// <summary>Floor of an offered standard deviation, metres.</summary>
+    internal const double MinSdMetres = 0.0002;
+
+    internal static bool IsAccepted(MeasurementStatus s) =>
+        s is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped;
+}

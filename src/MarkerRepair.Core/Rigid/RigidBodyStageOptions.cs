@@ -1,0 +1,58 @@
+namespace MarkerRepair.Core.Rigid;
+
+/// <summary>
+/// Tunables of <see cref="RigidBodyStage"/> and the stages built on it. Lengths in metres. Immutable.
+/// </summary>
+public sealed record RigidBodyStageOptions
+{
+    /// <summary>The defaults.</summary>
+    public static RigidBodyStageOptions Default { get; } = new();
+
+    /// <summary>A measured marker further from its segment's template prediction than
+    /// <c>MisTrackSpreads x spread + MisTrackFloorMetres</c> is a mis-track (Arena's "red" flex). Default 5.</summary>
+    public double MisTrackSpreads { get; init; } = 5.0;
+
+    /// <summary>The fixed part of the mis-track allowance, metres. Default 8 mm.</summary>
+    public double MisTrackFloorMetres { get; init; } = 0.008;
+
+    /// <summary>Reject mis-tracked measurements (through <c>RepairContext.RejectMeasurement</c>). Default true.</summary>
+    public bool RejectMisTracks { get; init; } = true;
+
+    /// <summary>Mis-tracks are only rejected for markers whose calibrated spread is at most this, metres: a cluster
+    /// that moves with the skin (or spans a joint) is not rigid enough to overrule a measurement that passed the
+    /// detect stage. Default 2.5 mm (marker plates and head bands qualify; skin markers usually do not).</summary>
+    public double MaxRejectionSpreadMetres { get; init; } = 0.0025;
+
+    /// <summary>Largest weight a filter prediction gets when it completes a segment with fewer than three
+    /// trusted markers (the weight is (measurement sd / prediction sd)^2, capped here). Default 0.3.</summary>
+    public double MaxPredictionWeight { get; init; } = 0.3;
+
+    /// <summary>Added to the standard deviation of estimates from segments fitted with fewer than three
+    /// markers (the twist comes from a prior), metres. Default 3 mm.</summary>
+    public double PartialFitSdMetres { get; init; } = 0.003;
+
+    /// <summary>Skeleton placements: standard deviation at the start of a hidden span, metres. Default 4 mm.</summary>
+    public double SkeletonBaseSdMetres { get; init; } = 0.004;
+
+    /// <summary>Skeleton placements: growth of the standard deviation per second hidden, m/s. Default 20 mm/s.</summary>
+    public double SkeletonSdGrowthMetresPerSecond { get; init; } = 0.02;
+
+    /// <summary>Relabelling: gate radius around a template prediction is <c>RelabelGateSpreads x spread + RelabelGateFloorMetres</c>. Default 5.</summary>
+    public double RelabelGateSpreads { get; init; } = 5.0;
+
+    /// <summary>Relabelling: fixed part of the template gate, metres. Default 15 mm.</summary>
+    public double RelabelGateFloorMetres { get; init; } = 0.015;
+
+    /// <summary>Relabelling from the filter's prediction (no segment fit): gate is this many prediction standard
+    /// deviations, clamped to [<see cref="RelabelGateFloorMetres"/>, <see cref="RelabelMaxGateMetres"/>]. Default 4.</summary>
+    public double RelabelGateSigmas { get; init; } = 4.0;
+
+    /// <summary>Relabelling: largest gate radius, metres. Default 60 mm.</summary>
+    public double RelabelMaxGateMetres { get; init; } = 0.06;
+
+    internal RigidBodySolverOptions ToSolverOptions() => RigidBodySolverOptions.Default with
+    {
+        MisTrackSpreads = MisTrackSpreads,
+        MisTrackFloorMetres = MisTrackFloorMetres,
+    };
+}
