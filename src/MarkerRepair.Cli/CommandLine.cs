@@ -48,5 +48,6 @@ internal static class CommandLine
         yield return ServeVerb.Create(console);
         yield return LiveVerb.Create(console);
         yield return BenchVerb.Create(console);
+        yield return DemoVerb.Create(console);
     }
 }
