@@ -75,6 +75,7 @@ public sealed class RepairSession
     private readonly double[] _suspectTime;
     private readonly Vec3[] _suspectPosition;
     private readonly Vec3[] _suspectVelocity;
+    private readonly bool[] _fedSinceMeasured;
 
     private bool _started;
     private long _firstFrameNumber;
@@ -146,6 +147,7 @@ public sealed class RepairSession
         _suspectTime = new double[_n];
         _suspectPosition = new Vec3[_n];
         _suspectVelocity = new Vec3[_n];
+        _fedSinceMeasured = new bool[_n];
         ResetState();
     }
 
@@ -253,6 +255,7 @@ public sealed class RepairSession
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
+        Array.Clear(_fedSinceMeasured);
         _runs.ClearAll();
         _sampler.ClearAll();
         _acceleration.ResetAll();
@@ -681,6 +684,7 @@ public sealed class RepairSession
                     }
                 }
                 _sampler.Push(i, t, z);
+                _fedSinceMeasured[i] = false;
                 _meanVelocity[i] += (f.Velocity - _meanVelocity[i]) * meanWeight;
                 _velocityVariance[i] += ((f.Velocity - _meanVelocity[i]).LengthSquared / 3.0 - _velocityVariance[i]) * spreadWeight;
                 ctx.TrackedArray[i] = true;
@@ -732,7 +736,11 @@ public sealed class RepairSession
         var ctx = _ctx;
         ref var f = ref _filters[i];
         _measuredLast[i] = false;
-        var bestSd = _predictionValid[i] ? ctx.PredictedSd[i] : double.PositiveInfinity;
+        // A filter fed with stage estimates since its last real measurement only echoes them, with a variance
+        // that no longer says how far it is from a real measurement: it must not outrank the stages that fed
+        // it (it would win on its too-small SD and then coast away from them). It is only the fallback for
+        // frames where no stage offers.
+        var bestSd = _predictionValid[i] && !_fedSinceMeasured[i] ? ctx.PredictedSd[i] : double.PositiveInfinity;
         var offerSd = ctx.OfferSd[i];
         var useOffer = !float.IsNaN(offerSd) && offerSd < bestSd && offerSd <= maxSd;
         if (useOffer)
@@ -758,6 +766,7 @@ public sealed class RepairSession
                 }
                 _updatedLast[i] = true;
                 _lastUpdateTime[i] = ctx.TimeSeconds;
+                _fedSinceMeasured[i] = true;
             }
             else
             {

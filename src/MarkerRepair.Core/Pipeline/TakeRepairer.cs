@@ -117,6 +117,10 @@ public static class TakeRepairer
         {
             RestoreReacquiredRuns(input, output, accepted!, events);
             RejectLateJumps(input, output, accepted!, realtimeSd!, events);
+            if (stageFactory is not null)
+            {
+                BlendBackwardPass(input, output, accepted!, realtimeSd!, passOptions, stageFactory);
+            }
             FillFromSmoother(input, output, accepted!, realtimeSd!, options, progress, passShare);
         }
         progress?.Report(1.0);
@@ -173,6 +177,91 @@ public static class TakeRepairer
                     accepted[idx] = false;
                     realtimeSd[idx] = float.PositiveInfinity;
                 }
+            }
+        }
+    }
+
+    /// <summary>
+    /// Offline with stages: the same realtime pass over the time-reversed take (the stages built for it), so
+    /// every gap is also bridged from its far side; each sample the forward pass did not accept takes the
+    /// inverse-variance blend of the two passes' estimates (their standard deviations grow with the time from
+    /// their own side, so the blend slides from the forward fill to the backward one across the gap).
+    /// </summary>
+    private static void BlendBackwardPass(Take input, Take output, bool[] accepted, float[] realtimeSd, RepairOptions passOptions, Func<Take, IReadOnlyList<IFrameStage>> stageFactory)
+    {
+        var n = input.MarkerCount;
+        var frames = input.FrameCount;
+        var reversed = new Take(input.FrameRateHz, input.FirstFrame, input.MarkerNames, frames);
+        for (var f = 0; f < frames; f++)
+        {
+            Array.Copy(input.Positions, (frames - 1 - f) * n, reversed.Positions, f * n, n);
+        }
+        if (input.Residuals is { } inRes)
+        {
+            var res = reversed.EnsureResiduals();
+            for (var f = 0; f < frames; f++)
+            {
+                Array.Copy(inRes, (frames - 1 - f) * n, res, f * n, n);
+            }
+        }
+        var session = new RepairSession(input.MarkerNames, input.FrameRateHz, passOptions, stageFactory(reversed));
+        var frame = session.CreateFrame(0);
+        var positions = output.Positions;
+        var provenance = output.Provenance!;
+        var residuals = output.Residuals!;
+        for (var f = 0; f < frames; f++)
+        {
+            frame.FrameNumber = input.FirstFrame + (long)f;
+            frame.TimestampSeconds = f / input.FrameRateHz;
+            frame.ClearAnonymous();
+            var baseIndex = f * n;
+            for (var m = 0; m < n; m++)
+            {
+                var p = reversed.Positions[baseIndex + m];
+                if (p.IsValid)
+                {
+                    frame.SetMeasured(m, p, reversed.Residuals is null ? float.NaN : reversed.Residuals[baseIndex + m]);
+                }
+                else
+                {
+                    frame.SetMissing(m);
+                }
+            }
+            session.Process(frame);
+            var outBase = (frames - 1 - f) * n;
+            for (var m = 0; m < n; m++)
+            {
+                var idx = outBase + m;
+                if (accepted[idx])
+                {
+                    continue;
+                }
+                var pb = frame.Positions[m];
+                var sb = frame.SdMetres[m];
+                if (!pb.IsValid || !(sb > 0) || frame.Provenance[m] is SampleProvenance.Unavailable or SampleProvenance.Measured)
+                {
+                    continue;
+                }
+                var pf = positions[idx];
+                var sf = realtimeSd[idx];
+                if (!pf.IsValid || !(sf > 0) || float.IsPositiveInfinity(sf) || provenance[idx] == SampleProvenance.Unavailable)
+                {
+                    positions[idx] = pb;
+                    provenance[idx] = frame.Provenance[m];
+                    realtimeSd[idx] = sb;
+                    residuals[idx] = sb;
+                    continue;
+                }
+                var wf = 1.0 / ((double)sf * sf);
+                var wb = 1.0 / ((double)sb * sb);
+                positions[idx] = (pf * wf + pb * wb) * (1.0 / (wf + wb));
+                if (wb > wf)
+                {
+                    provenance[idx] = frame.Provenance[m];
+                }
+                var sd = (float)Math.Sqrt(1.0 / (wf + wb));
+                realtimeSd[idx] = sd;
+                residuals[idx] = sd;
             }
         }
     }

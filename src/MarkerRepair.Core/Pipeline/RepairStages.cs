@@ -1,0 +1,51 @@
+using MarkerRepair.Core.Model;
+using MarkerRepair.Core.Online;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Pipeline;
+
+/// <summary>
+/// The one place that decides which stages (relabelling, rigid bodies, skeleton) run after the filter, for
+/// the CLI and the live relay.
+/// <list type="bullet">
+/// <item>With a body model: its stages, in either mode.</item>
+/// <item>Realtime (and live) without one: the model is learned causally from the frames seen so far and
+/// refined as the take goes on (first after 2 s, then at 4, 8, 16 s, ...).</item>
+/// <item>Offline without one: the model is calibrated on the whole take.</item>
+/// </list>
+/// </summary>
+public static class RepairStages
+{
+    /// <summary>The stage factory for <see cref="TakeRepairer.Repair"/>. Replay is deterministic: online
+    /// calibration runs on the repairing thread at fixed frames, so every run gives the same output.</summary>
+    /// <param name="mode">The repair mode.</param>
+    /// <param name="model">A body model (markers matched to the take's by label), or null to learn one.</param>
+    public static Func<Take, IReadOnlyList<IFrameStage>>? ForTake(RepairMode mode, BodyModel? model)
+    {
+        if (model is not null || mode == RepairMode.Offline)
+        {
+            return BodyModelStages.ForTake(model);
+        }
+        return take => new OnlineModelLearner(take.MarkerNames, take.FrameRateHz, background: false).Stages;
+    }
+
+    /// <summary>
+    /// The stages for a live session of a marker layout: the model's, or without one a model learned online
+    /// with calibration on a background thread (the stages swap in at the first frame after each calibration
+    /// finishes, so the per-frame thread never waits for it).
+    /// </summary>
+    /// <param name="markerNames">The session's marker labels, in slot order.</param>
+    /// <param name="frameRateHz">The source's frame rate, Hz (positive).</param>
+    /// <param name="model">A body model, or null to learn one online.</param>
+    public static IReadOnlyList<IFrameStage> ForLayout(IReadOnlyList<string> markerNames, double frameRateHz, BodyModel? model)
+    {
+        ArgumentNullException.ThrowIfNull(markerNames);
+        if (!(frameRateHz > 0) || !double.IsFinite(frameRateHz))
+        {
+            throw new ArgumentOutOfRangeException(nameof(frameRateHz), frameRateHz, "frame rate must be positive and finite");
+        }
+        return model is not null
+            ? BodyModelStages.Create(model, markerNames)
+            : new OnlineModelLearner(markerNames, frameRateHz, background: true).Stages;
+    }
+}
