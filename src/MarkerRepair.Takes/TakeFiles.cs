@@ -26,9 +26,9 @@ public static class TakeFiles
             ".C3D" => TakeFormat.C3d,
             ".TRC" => TakeFormat.Trc,
             ".TAK" => throw new TakeFormatException(path, string.Empty,
-                ".tak is Motive's closed binary take format and cannot be read outside Motive. " +
+                ".tak is Motive's closed binary take format: nothing outside Motive can read or write it. " +
                 "Open the take in Motive and export it: File > Export Tracking Data, choose CSV (Motive CSV, any length unit) " +
-                "or C3D, then give MarkerRepair the exported .csv or .c3d file."),
+                "or C3D, then give MarkerRepair the exported .csv or .c3d file (and write .csv, .c3d or .trc)."),
             _ => throw new TakeFormatException(path, string.Empty,
                 $"unknown take format '{Path.GetExtension(path)}': use .csv (Motive CSV export), .c3d or .trc"),
         };

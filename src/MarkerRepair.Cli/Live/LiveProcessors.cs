@@ -9,17 +9,13 @@ internal static class LiveProcessors
 {
     public static (NatNetRepairProcessor Processor, LiveRepairStatus Status) Create(BodyModel? model, RepairOptions? options = null)
     {
-        var processor = new NatNetRepairProcessor(options ?? RepairOptions.Default, StageFactory(model));
-        return (processor, new LiveRepairStatus(() => processor.MarkersRepairedLastFrame, () => processor.MarkersRepaired));
-    }
-
-    /// <summary>The stages of a live session for a marker layout: the model's, when one is given.</summary>
-    public static Func<IReadOnlyList<string>, IReadOnlyList<IFrameStage>>? StageFactory(BodyModel? model)
-    {
-        if (model is null)
+        NatNetRepairProcessor? processor = null;
+        processor = new NatNetRepairProcessor(options ?? RepairOptions.Default, names =>
         {
-            return null;
-        }
-        return names => BodyModelStages.Create(model, names);
+            // The processor infers the rate before it starts a session; 120 Hz only if it could not.
+            var rate = processor is { FrameRateHz: > 0 and var r } && double.IsFinite(r) ? r : NatNetRepairProcessor.DefaultFrameRateHz;
+            return RepairStages.ForLayout(names, rate, model);
+        });
+        return (processor, new LiveRepairStatus(() => processor.MarkersRepairedLastFrame, () => processor.MarkersRepaired));
     }
 }

@@ -4,20 +4,13 @@ using MarkerRepair.Core.Takes;
 
 namespace MarkerRepair.Cli.Repair;
 
-/// <summary>Builds the stages (relabelling, rigid bodies, skeleton) that run after the filter for a take.</summary>
+/// <summary>The stages (relabelling, rigid bodies, skeleton) that run after the filter for a take.</summary>
 internal static class RepairStageFactory
 {
     /// <summary>
-    /// The stage factory for <see cref="TakeRepairer.Repair"/>. With a model, its stages in either mode.
-    /// Without one: offline calibrates on the whole take; realtime runs the filter alone (it may not look
-    /// at future frames to calibrate).
+    /// With a model, its stages in either mode. Without one, realtime learns the model causally from the
+    /// frames seen so far (first after 2 s, refined at 4, 8, 16 s, ...), and offline calibrates it on the
+    /// whole take. See <see cref="RepairStages"/>.
     /// </summary>
-    public static Func<Take, IReadOnlyList<IFrameStage>>? For(RepairMode mode, BodyModel? model)
-    {
-        if (model is not null)
-        {
-            return BodyModelStages.ForTake(model);
-        }
-        return mode == RepairMode.Offline ? BodyModelStages.ForTake(null) : null;
-    }
+    public static Func<Take, IReadOnlyList<IFrameStage>>? For(RepairMode mode, BodyModel? model) => RepairStages.ForTake(mode, model);
 }

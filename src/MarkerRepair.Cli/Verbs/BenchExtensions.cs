@@ -1,5 +1,6 @@
 using System.CommandLine;
 using MarkerRepair.Cli.Infrastructure;
+using MarkerRepair.Core.Pipeline;
 using MarkerRepair.NatNet.Bench;
 
 namespace MarkerRepair.Cli.Verbs;
@@ -29,12 +30,15 @@ internal static class BenchExtensions
                 throw new UsageException("--seconds must be above 0");
             }
             var isStress = parse.GetValue(stress);
+            var hz = parse.GetValue(rate) ?? (isStress ? RelayBenchOptions.StressRateHz : 240);
             var o = new RelayBenchOptions
             {
                 Stress = isStress,
                 Seconds = s,
-                RateHz = parse.GetValue(rate) ?? (isStress ? RelayBenchOptions.StressRateHz : 240),
+                RateHz = hz,
                 Markers = parse.GetValue(markers) ?? (isStress ? RelayBenchOptions.StressMarkers : 50),
+                // The stages live uses: without a model, the body model is learned online.
+                StageFactory = names => RepairStages.ForLayout(names, hz, null),
             };
             var result = RelayLatencyBench.Run(o, console.Error);
             console.Out.WriteLine(result.ToText());
