@@ -36,13 +36,14 @@ internal static class EvaluateVerb
             Description = "Compare piecewise-velocity sampling intervals k (frames), e.g. 1,4,8: one realtime repair per k (1 = consecutive-frame velocity).",
         };
         var model = new Option<string?>("--model") { Description = "A body model from 'calibrate' for the rigid-body and skeleton stages." };
+        var filterOnly = new Option<bool>("--filter-only") { Description = "Run the Kalman filter and detection alone (no rigid-body, skeleton or relabelling stages)." };
         var command = new Command(
             "evaluate",
             "Hide and corrupt samples of a clean take with a seed (single markers, whole segments, 30% of markers, spikes, swaps), repair it, " +
             "and print RMSE, mean and p95 error in mm over the corrupted samples beside hold-last, constant-velocity, linear and PCHIP references, " +
             "and how many clean samples the repair changed by more than 1 mm.")
         {
-            input, scenarios, gaps, seed, mode, json, plots, velocityFrames, model,
+            input, scenarios, gaps, seed, mode, json, plots, velocityFrames, model, filterOnly,
         };
         command.SetAction(parse => VerbRunner.Run(console, () =>
         {
@@ -54,6 +55,7 @@ internal static class EvaluateVerb
                 Seed = parse.GetValue(seed),
             };
             var bodyModel = RepairVerb.LoadModel(parse.GetValue(model));
+            var stagesOff = parse.GetValue(filterOnly);
             var take = Busy.Run(console, "Reading " + inPath, () => TakeFiles.Read(inPath));
             var repairs = new List<NamedRepair>();
             var modeText = parse.GetValue(mode)!;
@@ -62,20 +64,20 @@ internal static class EvaluateVerb
             {
                 if (ks is null)
                 {
-                    repairs.Add(Named("realtime", RepairOptions.Default with { Mode = RepairMode.Realtime }, bodyModel));
+                    repairs.Add(Named("realtime", RepairOptions.Default with { Mode = RepairMode.Realtime }, bodyModel, stagesOff));
                 }
                 else
                 {
                     foreach (var k in ks)
                     {
                         repairs.Add(Named(string.Create(CultureInfo.InvariantCulture, $"realtime-k{k}"),
-                            RepairOptions.Default with { Mode = RepairMode.Realtime, VelocitySampleFrames = k }, bodyModel));
+                            RepairOptions.Default with { Mode = RepairMode.Realtime, VelocitySampleFrames = k }, bodyModel, stagesOff));
                     }
                 }
             }
             if (modeText is "offline" or "both")
             {
-                repairs.Add(Named("offline", RepairOptions.Default with { Mode = RepairMode.Offline }, bodyModel));
+                repairs.Add(Named("offline", RepairOptions.Default with { Mode = RepairMode.Offline }, bodyModel, stagesOff));
             }
             EvaluationReport report;
             try
@@ -97,9 +99,9 @@ internal static class EvaluateVerb
         return command;
     }
 
-    private static NamedRepair Named(string name, RepairOptions options, Core.Model.BodyModel? model)
+    private static NamedRepair Named(string name, RepairOptions options, Core.Model.BodyModel? model, bool filterOnly)
     {
-        var stages = RepairStageFactory.For(options.Mode, model);
+        var stages = filterOnly ? null : RepairStageFactory.For(options.Mode, model);
         return new NamedRepair(name, corrupted => TakeRepairer.Repair(corrupted, options, null, stages).Output);
     }
 

@@ -27,6 +27,7 @@ internal static class RepairVerb
         var maxGap = new Option<int?>("--max-gap") { Description = "Longest gap, in frames, that is filled; beyond it the marker is reported unavailable (default 240)." };
         var maxSd = new Option<double?>("--max-sd") { Description = "Largest estimate standard deviation, in mm, that is still reported (default 250)." };
         var velocityFrames = new Option<int?>("--velocity-frames") { Description = "k of the piecewise velocity: the velocity is sampled from positions k frames apart (default 4; 1 = consecutive frames)." };
+        var filterOnly = new Option<bool>("--filter-only") { Description = "Run the Kalman filter and detection alone (no rigid-body, skeleton or relabelling stages)." };
         var smooth = new Option<bool>("--smooth") { Description = "Offline mode: also smooth measured samples (off by default: clean samples pass through unchanged)." };
         var units = UnitsOption.Create();
         var command = new Command(
@@ -35,7 +36,7 @@ internal static class RepairVerb
             "--mode offline uses the whole take (forward filter plus a Rauch-Tung-Striebel smoother to fill gaps from both sides). " +
             "Every marker and frame is kept; samples that could not be estimated stay empty (CSV, TRC) or invalid (C3D residual -1).")
         {
-            input, output, mode, model, report, plots, maxGap, maxSd, velocityFrames, smooth, units,
+            input, output, mode, model, report, plots, maxGap, maxSd, velocityFrames, smooth, filterOnly, units,
         };
         command.SetAction(parse => VerbRunner.Run(console, () =>
         {
@@ -68,7 +69,7 @@ internal static class RepairVerb
             var take = Busy.Run(console, "Reading " + inPath, () => TakeFiles.Read(inPath));
             var watch = Stopwatch.StartNew();
             var result = Busy.RunWithProgress(console, "Repairing", progress =>
-                TakeRepairer.Repair(take, options, progress, RepairStageFactory.For(repairMode, bodyModel)));
+                TakeRepairer.Repair(take, options, progress, parse.GetValue(filterOnly) ? null : RepairStageFactory.For(repairMode, bodyModel)));
             watch.Stop();
             var unit = UnitsOption.Parse(parse.GetValue(units));
             Busy.Run(console, "Writing " + outPath, () =>
