@@ -22,6 +22,8 @@ public sealed class RepairContext
     internal readonly Vec3[] OfferPosition;
     internal readonly float[] OfferSd;
     internal readonly SampleProvenance[] OfferSource;
+    internal readonly bool[] OfferFromFullFit;
+    internal readonly bool[] ConfirmedMotion;
     internal readonly RepairEventBuffer EventBuffer;
     private readonly string[] _names;
 
@@ -41,6 +43,8 @@ public sealed class RepairContext
         OfferPosition = new Vec3[n];
         OfferSd = new float[n];
         OfferSource = new SampleProvenance[n];
+        OfferFromFullFit = new bool[n];
+        ConfirmedMotion = new bool[n];
         EventBuffer = new RepairEventBuffer(eventCapacity);
     }
 
@@ -115,7 +119,8 @@ public sealed class RepairContext
     /// Rigid-body and skeleton stages: rejects an accepted measurement as a mis-track (for example a marker
     /// further from its segment's template than its spread allows). The output falls back to the best
     /// offered estimate, the filter is not updated with it, and a <see cref="RepairEventKind.StageRejected"/>
-    /// event is recorded. False when the marker had no accepted measurement.
+    /// event is recorded. False when the marker had no accepted measurement, or when the detect stage has just
+    /// re-accepted it as real motion after a run of rejections (its own consistent track outranks a template).
     /// </summary>
     public bool RejectMeasurement(int marker)
     {
@@ -126,6 +131,13 @@ public sealed class RepairContext
         var s = StatusArray[marker];
         if (s is not (MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped))
         {
+            return false;
+        }
+        if (ConfirmedMotion[marker])
+        {
+            // The detect stage has just re-accepted this marker after a run of consistent rejected measurements
+            // (real fast motion): a stage disagreeing now has a template that is wrong for this pose, and
+            // rejecting again would only restart the run on estimates that drift away from the marker.
             return false;
         }
         StatusArray[marker] = MeasurementStatus.Rejected;
@@ -158,8 +170,14 @@ public sealed class RepairContext
         OfferPosition[marker] = positionMetres;
         OfferSd[marker] = (float)sdMetres;
         OfferSource[marker] = source;
+        OfferFromFullFit[marker] = false;
         return true;
     }
+
+    /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
+    /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation
+    /// for a rejected measurement.</summary>
+    internal void MarkOfferFromFullFit(int marker) => OfferFromFullFit[marker] = true;
 
     /// <summary>Records an event for the current frame (false when the frame's event buffer is full).</summary>
     public bool AddEvent(RepairEventKind kind, int marker, int otherMarker = -1, int frames = 0) =>

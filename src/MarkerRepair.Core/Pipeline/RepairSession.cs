@@ -323,6 +323,7 @@ public sealed class RepairSession
             ctx.Raw[i] = has ? p : Vec3.Missing;
             ctx.StatusArray[i] = has ? MeasurementStatus.Accepted : MeasurementStatus.Missing;
             _reinit[i] = false;
+            ctx.ConfirmedMotion[i] = false;
             _suspicious[i] = false;
             _newPartner[i] = -1;
             if (ctx.TrackedArray[i])
@@ -387,6 +388,17 @@ public sealed class RepairSession
             {
                 _runs.Clear(i);
                 continue; // (re)starts the filter
+            }
+            if (_inGap[i] && _fedSinceMeasured[i])
+            {
+                // Back from a gap the stages bridged: the prediction only echoes their fill, with a variance that
+                // says nothing of its real error, so the filter cannot judge the measurement. It is accepted and
+                // the filter restarts on it; the rigid-body stage, which fits the segment's other markers in this
+                // frame, still rejects it if it is a mis-track.
+                _runs.Clear(i);
+                _reinit[i] = true;
+                _reinitVelocity[i] = ctx.PredictedVelocity[i];
+                continue;
             }
             var turn = speedFraction * dt;
             _gateExtra[i] = turn * turn * ctx.PredictedVelocity[i].LengthSquared;
@@ -538,6 +550,7 @@ public sealed class RepairSession
             // The previous, suspicious acceptance was a spike the floor let through: this is the real track.
             ctx.AddEvent(RepairEventKind.LateJump, i, -1, (int)(_tick - _suspectTick[i]));
             ctx.StatusArray[i] = MeasurementStatus.Accepted;
+            ctx.ConfirmedMotion[i] = true;
             _reinit[i] = true;
             _reinitVelocity[i] = _suspectVelocity[i];
             _suspectValid[i] = false;
@@ -559,6 +572,7 @@ public sealed class RepairSession
             return;
         }
         ctx.AddEvent(decision == ReacquireDecision.AcceptStep ? RepairEventKind.StepAccepted : RepairEventKind.Reacquired, i, -1, _runs.RunLength(i));
+        ctx.ConfirmedMotion[i] = true;
         _reinit[i] = true;
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
@@ -740,9 +754,14 @@ public sealed class RepairSession
         // that no longer says how far it is from a real measurement: it must not outrank the stages that fed
         // it (it would win on its too-small SD and then coast away from them). It is only the fallback for
         // frames where no stage offers.
-        var bestSd = _predictionValid[i] && !_fedSinceMeasured[i] ? ctx.PredictedSd[i] : double.PositiveInfinity;
         var offerSd = ctx.OfferSd[i];
-        var useOffer = !float.IsNaN(offerSd) && offerSd < bestSd && offerSd <= maxSd;
+        // A rejected measurement of a marker whose segment is fitted: the rigid fit to the segment's other
+        // markers in this frame beats the filter's extrapolation, whose SD (a constant-velocity model) does not
+        // grow with the accelerations it misses while the marker is held off.
+        var rigidForRejected = st == MeasurementStatus.Rejected && ctx.OfferFromFullFit[i] && !float.IsNaN(offerSd);
+        var bestSd = _predictionValid[i] && !_fedSinceMeasured[i] && !rigidForRejected ? ctx.PredictedSd[i] : double.PositiveInfinity;
+        var useOffer = !float.IsNaN(offerSd) && offerSd < bestSd && offerSd <= maxSd
+            && (st != MeasurementStatus.Rejected || rigidForRejected || !double.IsFinite(bestSd));
         if (useOffer)
         {
             var pos = ctx.OfferPosition[i];
@@ -776,6 +795,17 @@ public sealed class RepairSession
         }
 
         _updatedLast[i] = false;
+        if (st == MeasurementStatus.Rejected && double.IsFinite(bestSd) && !float.IsNaN(offerSd) && offerSd <= maxSd)
+        {
+            // A rejected measurement with both the filter's extrapolation and a stage's estimate that is not
+            // trusted outright: their inverse-variance combination (independent errors), the filter left unfed.
+            var wp = 1.0 / Math.Max(bestSd * bestSd, 1e-12);
+            var wo = 1.0 / Math.Max((double)offerSd * offerSd, 1e-12);
+            frame.Positions[i] = (ctx.PredictedPosition[i] * wp + ctx.OfferPosition[i] * wo) * (1.0 / (wp + wo));
+            frame.Provenance[i] = SampleProvenance.Corrected;
+            frame.SdMetres[i] = (float)Math.Sqrt(1.0 / (wp + wo));
+            return;
+        }
         if (_predictionValid[i])
         {
             frame.Positions[i] = ctx.PredictedPosition[i];

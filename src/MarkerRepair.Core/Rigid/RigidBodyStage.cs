@@ -28,6 +28,9 @@ public sealed class RigidBodyStage : IFrameStage
     private readonly bool[] _tracked;
     private readonly double[] _lastDeviation;
     private readonly bool[] _lastRejected;
+    private readonly Vec3[] _localOffset;
+    private readonly double[] _offsetFitRms;
+    private readonly int[] _stageRejectRun;
 
     /// <summary>Creates the stage for a model and a session's marker layout.</summary>
     /// <param name="model">The body model (markers matched to the layout by label; others are ignored).</param>
@@ -52,7 +55,12 @@ public sealed class RigidBodyStage : IFrameStage
         _tracked = new bool[_segmentNames.Length];
         _lastDeviation = new double[n];
         _lastRejected = new bool[n];
+        _localOffset = new Vec3[n];
+        _offsetFitRms = new double[n];
+        _stageRejectRun = new int[n];
         Array.Fill(_lastDeviation, double.NaN);
+        Array.Fill(_localOffset, Vec3.Missing);
+        Array.Fill(_offsetFitRms, double.PositiveInfinity);
     }
 
     /// <inheritdoc />
@@ -128,12 +136,45 @@ public sealed class RigidBodyStage : IFrameStage
             {
                 continue;
             }
-            if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres && IsSudden(i))
+            // Only a template that fits the segment's other markers this frame (residual within the spread trusted
+            // to judge) can call a marker mis-tracked: a loose fit means the model is wrong in this pose.
+            if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
+                && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i))
             {
-                context.RejectMeasurement(i);
-                _lastRejected[i] = true;
+                if (_stageRejectRun[i] >= context.Options.AcceptStepAfterFrames && IsAccepted(context.Status[i]))
+                {
+                    // The detect stage has found every one of these measurements on the marker's own track for as
+                    // long as it takes to accept a step: the template is what is wrong in this pose (a model
+                    // learned from too little motion), not the marker. Accepted; judged afresh from here.
+                    _stageRejectRun[i] = 0;
+                    _lastRejected[i] = false;
+                }
+                else
+                {
+                    if (context.RejectMeasurement(i))
+                    {
+                        _stageRejectRun[i]++;
+                    }
+                    _lastRejected[i] = true;
+                }
             }
-            if (IsAccepted(context.Status[i]) || !templatePredicted[i].IsValid)
+            else
+            {
+                _stageRejectRun[i] = 0;
+            }
+            var pose = _solver.Poses[s];
+            if (IsAccepted(context.Status[i]))
+            {
+                if (quality[s] == SegmentFitQuality.Full && templatePredicted[i].IsValid && raw[i].IsValid && pose.IsValid)
+                {
+                    // Where the measurement sits off its template, in the segment's frame (skin motion, a template
+                    // averaged over other poses): carried with the segment when the marker is next held off.
+                    _localOffset[i] = pose.Rotation.Conjugate().Rotate(raw[i] - templatePredicted[i]);
+                    _offsetFitRms[i] = _solver.RmsResidualMetres[s];
+                }
+                continue;
+            }
+            if (!templatePredicted[i].IsValid)
             {
                 continue;
             }
@@ -149,7 +190,22 @@ public sealed class RigidBodyStage : IFrameStage
                 // The unobserved twist drifts from its prior: the longer since a full fit, the less certain.
                 sd += _options.PartialFitSdMetres + _options.SkeletonSdGrowthMetresPerSecond * Math.Min(_solver.FramesSinceFull[s], 100_000) / context.FrameRateHz;
             }
-            context.OfferEstimate(i, templatePredicted[i], sd, SampleProvenance.RigidBody);
+            var estimate = templatePredicted[i];
+            var rejected = context.Status[i] == MeasurementStatus.Rejected;
+            if (rejected && _localOffset[i].IsValid && pose.IsValid)
+            {
+                // A rejected measurement (a spike, a mis-track) of a marker seen a moment ago: its template
+                // position moved by the segment, plus the offset it had from the template when last accepted.
+                estimate += pose.Rotation.Rotate(_localOffset[i]);
+            }
+            // A rejected measurement of a fully fitted segment (three or more accepted markers this frame) that
+            // is rigid, with the marker when last accepted and without it now (both fit residuals within the
+            // spread trusted to judge mis-tracks): the fusion takes this estimate over the filter's extrapolation.
+            if (context.OfferEstimate(i, estimate, sd, SampleProvenance.RigidBody) && rejected && quality[s] == SegmentFitQuality.Full
+                && rms <= _options.MaxRejectionSpreadMetres && _offsetFitRms[i] <= _options.MaxRejectionSpreadMetres)
+            {
+                context.MarkOfferFromFullFit(i);
+            }
         }
         RememberDeviations(context.Status);
     }
@@ -161,6 +217,9 @@ public sealed class RigidBodyStage : IFrameStage
         Array.Clear(_tracked);
         Array.Fill(_lastDeviation, double.NaN);
         Array.Clear(_lastRejected);
+        Array.Fill(_localOffset, Vec3.Missing);
+        Array.Fill(_offsetFitRms, double.PositiveInfinity);
+        Array.Clear(_stageRejectRun);
     }
 
     /// <summary>
