@@ -76,6 +76,9 @@ public sealed class RepairSession
     private readonly Vec3[] _suspectPosition;
     private readonly Vec3[] _suspectVelocity;
     private readonly bool[] _fedSinceMeasured;
+    private readonly double[] _nisMean;
+    private readonly double[] _rawPredictedSd;
+    private readonly int[] _nisCount;
 
     private bool _started;
     private long _firstFrameNumber;
@@ -148,6 +151,9 @@ public sealed class RepairSession
         _suspectPosition = new Vec3[_n];
         _suspectVelocity = new Vec3[_n];
         _fedSinceMeasured = new bool[_n];
+        _nisMean = new double[_n];
+        _rawPredictedSd = new double[_n];
+        _nisCount = new int[_n];
         ResetState();
     }
 
@@ -256,6 +262,8 @@ public sealed class RepairSession
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
         Array.Clear(_fedSinceMeasured);
+        Array.Clear(_nisCount);
+        Array.Clear(_nisMean);
         _runs.ClearAll();
         _sampler.ClearAll();
         _acceleration.ResetAll();
@@ -340,7 +348,11 @@ public sealed class RepairSession
                 var sd = f.PositionSd;
                 ctx.PredictedPosition[i] = f.Position;
                 ctx.PredictedVelocity[i] = f.Velocity;
-                ctx.PredictedSd[i] = (float)sd;
+                // Calibrated to the errors the filter has shown: its one-step innovations, normalised by the
+                // variance it predicted for them, average 1 per axis when Q and R are right; larger, every
+                // prediction is that much less certain than its covariance says.
+                _rawPredictedSd[i] = sd;
+                ctx.PredictedSd[i] = (float)(sd * InnovationScale(i));
                 _predictionValid[i] = _tick - _lastMeasuredTick[i] <= maxGap && sd <= maxSd;
             }
             else
@@ -416,7 +428,7 @@ public sealed class RepairSession
 
         if (Options.DetectSwaps && flaggedCount >= 2)
         {
-            ResolveSwaps(flaggedCount, gate);
+            ResolveSwaps(flaggedCount, gate, delta2, floor2);
         }
         ReportSwaps();
 
@@ -467,13 +479,13 @@ public sealed class RepairSession
     /// predictions (both within the gate) better than their own (lower summed squared Mahalanobis distance),
     /// and exchanges their measurements back. Greedy, best partner first; O(F^2) in the F flagged markers.
     /// </summary>
-    private void ResolveSwaps(int flaggedCount, double gate)
+    private void ResolveSwaps(int flaggedCount, double gate, double delta2, double floor2)
     {
         var ctx = _ctx;
         for (var a = 0; a < flaggedCount; a++)
         {
             var i = _flagged[a];
-            if (_newPartner[i] >= 0)
+            if (_newPartner[i] >= 0 || !WouldBeJump(i, delta2, floor2))
             {
                 continue;
             }
@@ -482,7 +494,7 @@ public sealed class RepairSession
             for (var b = a + 1; b < flaggedCount; b++)
             {
                 var j = _flagged[b];
-                if (_newPartner[j] >= 0)
+                if (_newPartner[j] >= 0 || !WouldBeJump(j, delta2, floor2))
                 {
                     continue;
                 }
@@ -514,6 +526,17 @@ public sealed class RepairSession
                 _runs.Clear(best);
             }
         }
+    }
+
+    /// <summary>A swap is only undone for markers whose own measurement fails the jump test too (the paper's
+    /// delta and the floor): in fast motion the innovation gate alone flags clean neighbours, and their
+    /// measurements then fit each other's loose predictions about as well as their own.</summary>
+    private bool WouldBeJump(int i, double delta2, double floor2)
+    {
+        var z = _ctx.Raw[i];
+        var last = _lastOutput[i];
+        var moved = !last.IsValid || (z - last).LengthSquared > delta2;
+        return moved && (z - _ctx.PredictedPosition[i]).LengthSquared > floor2;
     }
 
     private void ReportSwaps()
@@ -683,6 +706,10 @@ public sealed class RepairSession
                         _suspectPosition[i] = _anchorPosition[i];
                         _suspectVelocity[i] = _anchorVelocity[i];
                     }
+                    if (_updatedLast[i] && !_fedSinceMeasured[i] && ctx.PredictedPosition[i].IsValid)
+                    {
+                        ObserveInnovation(i, z);
+                    }
                     if (_sampler.TryGetAcceleration(i, t, z, out var acc, out var spans))
                     {
                         _acceleration.Observe(i, acc, spans, releaseWeight);
@@ -744,6 +771,21 @@ public sealed class RepairSession
             _lastOutput[i] = positions[i];
         }
     }
+
+    /// <summary>Samples remembered by the innovation calibration (exponentially weighted).</summary>
+    private const int InnovationMemory = 64;
+
+    private void ObserveInnovation(int i, Vec3 z)
+    {
+        var predictedVariance = 3.0 * (_rawPredictedSd[i] * _rawPredictedSd[i] + _r);
+        var nis = (z - _ctx.PredictedPosition[i]).LengthSquared / predictedVariance;
+        var count = _nisCount[i] < InnovationMemory ? ++_nisCount[i] : InnovationMemory;
+        _nisMean[i] += (nis - _nisMean[i]) / count;
+    }
+
+    /// <summary>The factor (at least 1) by which marker <paramref name="i"/>'s predictions have erred beyond their
+    /// covariance: the square root of its mean normalised innovation squared per axis.</summary>
+    private double InnovationScale(int i) => _nisCount[i] == 0 ? 1.0 : Math.Sqrt(Math.Max(1.0, _nisMean[i]));
 
     private void CommitEstimate(int i, MeasurementStatus st, MarkerFrame frame, double maxSd)
     {

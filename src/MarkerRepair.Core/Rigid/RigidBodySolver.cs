@@ -54,7 +54,9 @@ internal sealed class RigidBodySolver
     private readonly int[] _modelIndexOfSlot;
     private readonly Vec3[] _predicted;
     private readonly double[] _deviation;
+    private readonly double[] _looDeviation;
     private readonly bool[] _misTracked;
+    private readonly int[] _looCursor;
 
     // Scratch for one segment's fit.
     private readonly Vec3[] _fitTemplate;
@@ -159,7 +161,9 @@ internal sealed class RigidBodySolver
         _fitModelIndex = new int[scratch];
         _predicted = new Vec3[_layoutCount];
         _deviation = new double[_layoutCount];
+        _looDeviation = new double[_layoutCount];
         _misTracked = new bool[_layoutCount];
+        _looCursor = new int[segments];
         Reset();
     }
 
@@ -189,6 +193,11 @@ internal sealed class RigidBodySolver
 
     /// <summary>Per layout marker: flagged this frame as a mis-track (measured, but too far from its segment's template).</summary>
     public ReadOnlySpan<bool> MisTracked => _misTracked;
+
+    /// <summary>Per layout marker: the distance (metres) between its accepted measurement and its template placed by
+    /// a fit of its segment WITHOUT it (leave one out: what the fill would have been had it been hidden), for one
+    /// measured marker per fitted segment per frame in turn; NaN for the others.</summary>
+    public ReadOnlySpan<double> LeaveOneOutDeviationMetres => _looDeviation;
 
     /// <summary>Per model joint its centre this frame, metres (mean of the two segments' placements where both are tracked); Missing when neither is.</summary>
     public ReadOnlySpan<Vec3> JointCentres => _jointCentre;
@@ -249,6 +258,8 @@ internal sealed class RigidBodySolver
         Array.Fill(_relative, Quat.Missing);
         Array.Fill(_predicted, Vec3.Missing);
         Array.Fill(_deviation, double.NaN);
+        Array.Fill(_looDeviation, double.NaN);
+        Array.Clear(_looCursor);
         Array.Clear(_misTracked);
         Array.Fill(_jointCentre, Vec3.Missing);
         Array.Clear(_learnCount);
@@ -273,6 +284,7 @@ internal sealed class RigidBodySolver
         }
         Array.Fill(_predicted, Vec3.Missing);
         Array.Fill(_deviation, double.NaN);
+        Array.Fill(_looDeviation, double.NaN);
         Array.Clear(_misTracked);
         foreach (var s in _order)
         {
@@ -484,6 +496,10 @@ internal sealed class RigidBodySolver
 
         _pose[s] = fit.Pose;
         var kept = measuredCount - removed;
+        if (kept >= 2)
+        {
+            LeaveOneOut(s, measuredCount, n, jointEntry, hornOptions);
+        }
         _used[s] = kept;
         _quality[s] = kept >= 3 && !fit.UsedPrior ? SegmentFitQuality.Full : SegmentFitQuality.Partial;
         _rms[s] = fit.RmsResidualMetres;
@@ -528,6 +544,55 @@ internal sealed class RigidBodySolver
             }
         }
         return worst;
+    }
+
+    /// <summary>
+    /// The observed error of a fill: takes the next kept measured marker of segment <paramref name="s"/> in turn out
+    /// of the fit (completed by the parent's joint when that leaves fewer than three, as a fill would be) and records
+    /// how far its template then lands from its measurement. One extra Horn solve per segment and frame.
+    /// </summary>
+    private void LeaveOneOut(int s, int measuredCount, int n, int jointEntry, in HornOptions hornOptions)
+    {
+        var cursor = _looCursor[s];
+        var e = -1;
+        for (var step = 0; step < measuredCount; step++)
+        {
+            var candidate = (cursor + step) % measuredCount;
+            if (_fitWeight[candidate] > 0)
+            {
+                e = candidate;
+                break;
+            }
+        }
+        if (e < 0)
+        {
+            return;
+        }
+        _looCursor[s] = e + 1;
+        var kept = 0;
+        for (var k = 0; k < measuredCount; k++)
+        {
+            if (_fitWeight[k] > 0)
+            {
+                kept++;
+            }
+        }
+        var saved = _fitWeight[e];
+        var savedJoint = jointEntry >= 0 ? _fitWeight[jointEntry] : 0;
+        _fitWeight[e] = 0;
+        if (jointEntry >= 0 && kept - 1 < 3)
+        {
+            _fitWeight[jointEntry] = _options.JointWeight;
+        }
+        if (HornSolver.TrySolve(_fitTemplate.AsSpan(0, n), _fitMeasured.AsSpan(0, n), _fitWeight.AsSpan(0, n), hornOptions, out var trial))
+        {
+            _looDeviation[_slot[_fitModelIndex[e]]] = (trial.Pose.Apply(_fitTemplate[e]) - _fitMeasured[e]).Length;
+        }
+        _fitWeight[e] = saved;
+        if (jointEntry >= 0)
+        {
+            _fitWeight[jointEntry] = savedJoint;
+        }
     }
 
     private static double Angle(Quat a, Quat b)

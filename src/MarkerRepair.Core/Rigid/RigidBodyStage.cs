@@ -31,6 +31,8 @@ public sealed class RigidBodyStage : IFrameStage
     private readonly Vec3[] _localOffset;
     private readonly double[] _offsetFitRms;
     private readonly int[] _stageRejectRun;
+    private readonly double[] _observedMs;
+    private readonly int[] _observedCount;
 
     /// <summary>Creates the stage for a model and a session's marker layout.</summary>
     /// <param name="model">The body model (markers matched to the layout by label; others are ignored).</param>
@@ -58,6 +60,8 @@ public sealed class RigidBodyStage : IFrameStage
         _localOffset = new Vec3[n];
         _offsetFitRms = new double[n];
         _stageRejectRun = new int[n];
+        _observedMs = new double[n];
+        _observedCount = new int[n];
         Array.Fill(_lastDeviation, double.NaN);
         Array.Fill(_localOffset, Vec3.Missing);
         Array.Fill(_offsetFitRms, double.PositiveInfinity);
@@ -120,6 +124,7 @@ public sealed class RigidBodyStage : IFrameStage
             }
         }
         _solver.Solve(_measured, _weights, _predicted, _predictedWeights);
+        ObserveFillErrors();
 
         var quality = _solver.Quality;
         for (var s = 0; s < _tracked.Length; s++)
@@ -184,7 +189,8 @@ public sealed class RigidBodyStage : IFrameStage
             var used = Math.Max(1, _solver.MarkersUsed[s]);
             // The spread already holds the marker's own noise: the template prediction is at least as good.
             var variance = (spread * spread + rms * rms / used) / 3;
-            var sd = Math.Max(Math.Sqrt(variance), MinSdMetres);
+            // Honest: never below the error this marker's fill has shown on frames where it was measured.
+            var sd = Math.Max(Math.Max(Math.Sqrt(variance), MinSdMetres), ObservedSdMetres(i));
             if (quality[s] == SegmentFitQuality.Partial)
             {
                 // The unobserved twist drifts from its prior: the longer since a full fit, the less certain.
@@ -202,7 +208,8 @@ public sealed class RigidBodyStage : IFrameStage
             // is rigid, with the marker when last accepted and without it now (both fit residuals within the
             // spread trusted to judge mis-tracks): the fusion takes this estimate over the filter's extrapolation.
             if (context.OfferEstimate(i, estimate, sd, SampleProvenance.RigidBody) && rejected && quality[s] == SegmentFitQuality.Full
-                && rms <= _options.MaxRejectionSpreadMetres && _offsetFitRms[i] <= _options.MaxRejectionSpreadMetres)
+                && rms <= _options.MaxRejectionSpreadMetres && _offsetFitRms[i] <= _options.MaxRejectionSpreadMetres
+                && !(ObservedSdMetres(i) > _options.MaxRejectionSpreadMetres))
             {
                 context.MarkOfferFromFullFit(i);
             }
@@ -220,6 +227,32 @@ public sealed class RigidBodyStage : IFrameStage
         Array.Fill(_localOffset, Vec3.Missing);
         Array.Fill(_offsetFitRms, double.PositiveInfinity);
         Array.Clear(_stageRejectRun);
+        Array.Clear(_observedMs);
+        Array.Clear(_observedCount);
+    }
+
+    /// <summary>
+    /// Per axis, metres: the RMS error this marker's fill from its segment has shown (its template placed by a fit
+    /// of the segment without it, against its accepted measurement; an exponentially weighted mean over the last
+    /// <see cref="RigidBodyStageOptions.ObservedErrorMemorySamples"/> samples). NaN before the first sample.
+    /// </summary>
+    internal double ObservedSdMetres(int marker) =>
+        _observedCount[marker] == 0 ? double.NaN : Math.Sqrt(_observedMs[marker] / 3);
+
+    private void ObserveFillErrors()
+    {
+        var loo = _solver.LeaveOneOutDeviationMetres;
+        var memory = Math.Max(1, _options.ObservedErrorMemorySamples);
+        for (var i = 0; i < loo.Length; i++)
+        {
+            var d = loo[i];
+            if (double.IsNaN(d))
+            {
+                continue;
+            }
+            var count = _observedCount[i] < memory ? ++_observedCount[i] : memory;
+            _observedMs[i] += (d * d - _observedMs[i]) / count;
+        }
     }
 
     /// <summary>

@@ -50,6 +50,11 @@ public sealed record RigidBodyStageOptions
     /// <summary>Relabelling: largest gate radius, metres. Default 60 mm.</summary>
     public double RelabelMaxGateMetres { get; init; } = 0.06;
 
+    /// <summary>Memory of the observed fill error of each marker (leave-one-out residuals on frames where it is
+    /// measured), in samples of its segment's round robin: the offered standard deviation is never below it.
+    /// Default 32.</summary>
+    public int ObservedErrorMemorySamples { get; init; } = 32;
+
     internal RigidBodySolverOptions ToSolverOptions() => RigidBodySolverOptions.Default with
     {
         MisTrackSpreads = MisTrackSpreads,

@@ -86,6 +86,12 @@ public sealed class SkeletonStage : IFrameStage
             var spread = rigid.SpreadOfMarker(i);
             var drift = _baseSd + _growth * hidden[s] / rate;
             var sd = Math.Sqrt(spread * spread / 3 + drift * drift);
+            // The template alone has shown this error where the marker was measured: a placement is no better.
+            var observed = _rigid.ObservedSdMetres(i);
+            if (observed > sd)
+            {
+                sd = observed + drift;
+            }
             context.OfferEstimate(i, predicted[i], sd, SampleProvenance.Skeleton);
         }
     }
