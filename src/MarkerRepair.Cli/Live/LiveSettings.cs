@@ -27,7 +27,11 @@ internal sealed class LiveSettings
 
     public string? NatNet { get; set; }
 
+    /// <summary>The raw recording (default: recordings/live-YYYYMMDD-HHMMSS.mrraw).</summary>
     public string? Record { get; set; }
+
+    /// <summary>True to keep no raw recording.</summary>
+    public bool NoRecord { get; set; }
 
     public string? Model { get; set; }
 

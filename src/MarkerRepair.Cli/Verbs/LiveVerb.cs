@@ -29,7 +29,8 @@ internal static class LiveVerb
         var multicast = new Option<string?>("--multicast") { Description = "Serve downstream by multicast only, to this group (default: unicast and multicast to 239.255.42.99, like Motive).", HelpName = "GROUP" };
         var unicast = new Option<bool>("--unicast") { Description = "Serve downstream by unicast only." };
         var natnet = new Option<string?>("--natnet") { Description = "NatNet version to serve (default: the upstream's)." };
-        var record = new Option<string?>("--record") { Description = "Keep every raw upstream packet with its receive time in FILE (replay it with 'serve FILE')." };
+        var record = new Option<string?>("--record") { Description = "Keep every raw upstream packet with its receive time in FILE (replay it with 'serve FILE'). Default: recordings/live-YYYYMMDD-HHMMSS.mrraw in the working folder." };
+        var noRecord = new Option<bool>("--no-record") { Description = "Keep no raw recording (by default live keeps one, so a session is never lost)." };
         var model = new Option<string?>("--model") { Description = "A body model from 'calibrate' (MODEL.json)." };
         var allowForwarding = new Option<bool?>("--allow-forwarding") { Description = "Forward requests that change Motive (recording, timeline) upstream (default: refused)." };
         var command = new Command(
@@ -38,7 +39,7 @@ internal static class LiveVerb
             "Options also come from appsettings.json (section Live) and MARKERREPAIR_Live__* environment variables; it runs as a systemd or Windows service. " +
             "A status line refreshes on a terminal; Ctrl-C shuts down cleanly, flushing the recording.")
         {
-            upstream, upstreamPort, local, upstreamMulticast, address, commandPort, dataPort, multicast, unicast, natnet, record, model, allowForwarding,
+            upstream, upstreamPort, local, upstreamMulticast, address, commandPort, dataPort, multicast, unicast, natnet, record, noRecord, model, allowForwarding,
         };
         command.SetAction(parse => VerbRunner.Run(console, () =>
         {
@@ -69,6 +70,20 @@ internal static class LiveVerb
                 throw new UsageException("--upstream is required (or Live:Upstream in appsettings.json)");
             }
 
+            if (parse.GetValue(noRecord))
+            {
+                settings.Record = null;
+                settings.NoRecord = true;
+            }
+            else if (string.IsNullOrWhiteSpace(settings.Record) && !settings.NoRecord)
+            {
+                var now = TimeProvider.System.GetUtcNow();
+                settings.Record = Path.Combine("recordings", string.Create(System.Globalization.CultureInfo.InvariantCulture, $"live-{now:yyyyMMdd-HHmmss}.mrraw"));
+            }
+            if (settings.Record is { } recordPath && Path.GetDirectoryName(Path.GetFullPath(recordPath)) is { } recordDir)
+            {
+                Directory.CreateDirectory(recordDir);
+            }
             var log = StderrLog.Create(console.Error);
             var upstreamGroup = NetOptions.ParseMulticast(settings.UpstreamMulticast, "--upstream-multicast");
             var downstream = ServeVerb.ServerOptions(settings.Address, settings.CommandPort, settings.DataPort, settings.NatNet, settings.Unicast, settings.Multicast, log);
@@ -104,6 +119,9 @@ internal static class LiveVerb
                 relay.Dispose();
                 throw new UsageException(e.Message, e);
             }
+            log(NatNet.Transport.NatNetLogLevel.Information, settings.Record is null
+                ? "no raw recording (--no-record)"
+                : $"recording every raw upstream packet to {settings.Record} (replay it with: markerrepair serve {settings.Record})");
             builder.Logging.ClearProviders();
             builder.Logging.AddConsole(o => o.LogToStandardErrorThreshold = LogLevel.Trace);
             builder.Services.AddSystemd();
