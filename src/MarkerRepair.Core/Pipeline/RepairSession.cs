@@ -79,6 +79,7 @@ public sealed class RepairSession
     private readonly double[] _nisMean;
     private readonly double[] _rawPredictedSd;
     private readonly int[] _nisCount;
+    private readonly GapErrorCalibration _gapCalibration;
 
     private bool _started;
     private long _firstFrameNumber;
@@ -154,6 +155,7 @@ public sealed class RepairSession
         _nisMean = new double[_n];
         _rawPredictedSd = new double[_n];
         _nisCount = new int[_n];
+        _gapCalibration = new GapErrorCalibration(_n);
         ResetState();
     }
 
@@ -264,6 +266,7 @@ public sealed class RepairSession
         Array.Clear(_fedSinceMeasured);
         Array.Clear(_nisCount);
         Array.Clear(_nisMean);
+        _gapCalibration.ClearAll();
         _runs.ClearAll();
         _sampler.ClearAll();
         _acceleration.ResetAll();
@@ -345,14 +348,22 @@ public sealed class RepairSession
                         .WithAccelerationVariance(_acceleration.Variance(i))
                         .WithVelocityUncertainty(_velocityVariance[i]);
                 f.Predict(step, _meanVelocity[i]);
+                _gapCalibration.Predict(i, _tick, dt, previousTime, tau, _acceleration.Variance(i));
                 var sd = f.PositionSd;
                 ctx.PredictedPosition[i] = f.Position;
                 ctx.PredictedVelocity[i] = f.Velocity;
                 // Calibrated to the errors the filter has shown: its one-step innovations, normalised by the
                 // variance it predicted for them, average 1 per axis when Q and R are right; larger, every
                 // prediction is that much less certain than its covariance says.
+                // Further into a gap, by the errors its multi-step extrapolations have shown at that gap age.
                 _rawPredictedSd[i] = sd;
-                ctx.PredictedSd[i] = (float)(sd * InnovationScale(i));
+                var scale = InnovationScale(i);
+                var ahead = _tick - _lastMeasuredTick[i];
+                if (ahead >= 2)
+                {
+                    scale = Math.Max(scale, _gapCalibration.Scale(i, ahead));
+                }
+                ctx.PredictedSd[i] = (float)(sd * scale);
                 _predictionValid[i] = _tick - _lastMeasuredTick[i] <= maxGap && sd <= maxSd;
             }
             else
@@ -685,6 +696,7 @@ public sealed class RepairSession
             if (st is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped)
             {
                 var z = ctx.Raw[i];
+                _gapCalibration.Observe(i, _tick, z, _r);
                 if (_reinit[i] || !ctx.TrackedArray[i] || !_predictionValid[i])
                 {
                     var v = _reinit[i] ? _reinitVelocity[i] : Vec3.Zero;
@@ -737,6 +749,10 @@ public sealed class RepairSession
                 _lastUpdateTime[i] = t;
                 _anchorPosition[i] = f.Position;
                 _anchorVelocity[i] = f.Velocity;
+                if (_gapCalibration.Due(i, _tick))
+                {
+                    _gapCalibration.Restart(i, _tick, t, f, _meanVelocity[i], _velocityVariance[i]);
+                }
                 if (Options.SmoothMeasured)
                 {
                     positions[i] = f.Position;

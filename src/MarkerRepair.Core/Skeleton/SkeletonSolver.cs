@@ -38,6 +38,11 @@ internal sealed class SkeletonSolver
     private readonly Quat[] _prior;
     private readonly int[] _component;
     private readonly int[] _queue;
+    private readonly Quat[] _relativeHistory;
+    private readonly Quat[] _laggedRelative;
+    private readonly Quat[] _rotationHistory;
+    private readonly Quat[] _laggedRotation;
+    private long _frames;
 
     // Node graph: joints 0..J-1, hubs J..J+S-1.
     private readonly int[] _fabrikIndex;
@@ -95,6 +100,10 @@ internal sealed class SkeletonSolver
         _prior = new Quat[_segments];
         _component = new int[_segments];
         _queue = new int[Math.Max(_segments, _joints + _segments)];
+        _relativeHistory = new Quat[_segments * Math.Max(1, _predictionPriorMaxFrames)];
+        _laggedRelative = new Quat[_segments];
+        _rotationHistory = new Quat[_relativeHistory.Length];
+        _laggedRotation = new Quat[_segments];
         var nodes = _joints + _segments;
         _fabrikIndex = new int[nodes];
         _nodeOfFabrik = new int[nodes];
@@ -136,6 +145,11 @@ internal sealed class SkeletonSolver
         Array.Clear(_hiddenFrames);
         Array.Fill(_lastRotation, Quat.Missing);
         Array.Fill(_predicted, Vec3.Missing);
+        Array.Fill(_relativeHistory, Quat.Missing);
+        Array.Fill(_laggedRelative, Quat.Missing);
+        Array.Fill(_rotationHistory, Quat.Missing);
+        Array.Fill(_laggedRotation, Quat.Missing);
+        _frames = 0;
     }
 
     /// <summary>
@@ -173,8 +187,17 @@ internal sealed class SkeletonSolver
                 }
             }
         }
+        var lag = Math.Max(1, _predictionPriorMaxFrames);
+        var slotOfFrame = (int)(_frames++ % lag);
         for (var s = 0; s < _segments; s++)
         {
+            // The rotation relative to the parent as it was a prior-horizon ago (Missing if unknown then).
+            ref var history = ref _relativeHistory[s * lag + slotOfFrame];
+            _laggedRelative[s] = history;
+            history = _rigid.RelativeToParent(s);
+            ref var own = ref _rotationHistory[s * lag + slotOfFrame];
+            _laggedRotation[s] = own;
+            own = _pose[s].IsValid ? _pose[s].Rotation : Quat.Missing;
             if (_pose[s].IsValid)
             {
                 _lastRotation[s] = _pose[s].Rotation;
@@ -192,6 +215,72 @@ internal sealed class SkeletonSolver
                 {
                     _predicted[slot] = _pose[s].Apply(t);
                 }
+            }
+        }
+    }
+
+    /// <summary>
+    /// After <see cref="Solve"/>: where the skeleton would have placed tracked segment <paramref name="s"/> had
+    /// all its markers been hidden, from its tracked neighbours' joint centres, the twist from its rotation relative
+    /// to its neighbours a prior-horizon ago (as stale as the prior a gap has once it outlasts the filter's prediction). Only
+    /// for a segment whose neighbours are all tracked (its placement then touches no other segment's state).
+    /// False when it is hidden, a neighbour is not tracked, or no placement is possible. Allocation-free.
+    /// </summary>
+    public bool TryPlaceTracked(int s, out RigidTransform pose)
+    {
+        pose = RigidTransform.Missing;
+        if (!_tracked[s] || _incidentCount[s] == 0)
+        {
+            return false;
+        }
+        for (var i = 0; i < _incidentCount[s]; i++)
+        {
+            var j = _incident[_incidentStart[s] + i];
+            var other = _rigid.JointParent[j] == s ? _rigid.JointChild[j] : _rigid.JointParent[j];
+            if (!_tracked[other])
+            {
+                return false;
+            }
+            _prior[other] = _pose[other].Rotation;
+        }
+        var prior = LaggedNeighbourPrior(s);
+        if (!prior.IsValid)
+        {
+            // No relative rotation known: a gap would hold the segment's last rotation; held for a prior-horizon.
+            prior = _laggedRotation[s];
+        }
+        if (!prior.IsValid)
+        {
+            return false;
+        }
+        var tracked = _pose[s];
+        _tracked[s] = false;
+        _prior[s] = prior;
+        _component[s] = -1;
+        PlaceComponent(s, int.MaxValue);
+        if (_placed[s])
+        {
+            pose = _pose[s];
+        }
+        _tracked[s] = true;
+        _placed[s] = false;
+        _pose[s] = tracked;
+        _component[s] = -1;
+        return pose.IsValid;
+    }
+
+    /// <summary>Per layout marker: its template placed by <paramref name="pose"/> of segment <paramref name="s"/>
+    /// (the markers of other segments untouched), metres.</summary>
+    public void PlaceMarkers(int s, RigidTransform pose, Span<Vec3> output)
+    {
+        var start = _rigid.MarkerStart(s);
+        for (var k = start; k < start + _rigid.MarkerCount(s); k++)
+        {
+            var slot = _rigid.SlotOfModelMarker(k);
+            var t = _rigid.TemplateOf(k);
+            if (slot >= 0)
+            {
+                output[slot] = t.IsValid ? pose.Apply(t) : Vec3.Missing;
             }
         }
     }
@@ -242,6 +331,31 @@ internal sealed class SkeletonSolver
             if (_rigid.JointParent[j] == s && _tracked[c] && _rigid.RelativeToParent(c).IsValid)
             {
                 Accumulate(_pose[c].Rotation * _rigid.RelativeToParent(c).Conjugate(), ref reference, ref x, ref y, ref z, ref w, ref n);
+            }
+        }
+        return n == 0 ? Quat.Missing : new Quat(x, y, z, w).Normalized();
+    }
+
+    /// <summary>As <see cref="NeighbourPrior"/> for a tracked segment's trial placement, all neighbours tracked,
+    /// with the relative rotations of a prior-horizon ago: the twist such a placement would have once a gap
+    /// has outlasted the filter's prediction.</summary>
+    private Quat LaggedNeighbourPrior(int s)
+    {
+        double x = 0, y = 0, z = 0, w = 0;
+        var n = 0;
+        var reference = Quat.Missing;
+        var p = _rigid.ParentSegment[s];
+        if (p >= 0 && _laggedRelative[s].IsValid)
+        {
+            Accumulate(_pose[p].Rotation * _laggedRelative[s], ref reference, ref x, ref y, ref z, ref w, ref n);
+        }
+        for (var i = 0; i < _incidentCount[s]; i++)
+        {
+            var j = _incident[_incidentStart[s] + i];
+            var c = _rigid.JointChild[j];
+            if (_rigid.JointParent[j] == s && _laggedRelative[c].IsValid)
+            {
+                Accumulate(_pose[c].Rotation * _laggedRelative[c].Conjugate(), ref reference, ref x, ref y, ref z, ref w, ref n);
             }
         }
         return n == 0 ? Quat.Missing : new Quat(x, y, z, w).Normalized();

@@ -12,7 +12,9 @@ namespace MarkerRepair.Core.Skeleton;
 /// centres with FABRIK, bone lengths kept, the twist about the bone from the filter's prediction early in the
 /// gap and from the last known relative rotation later, and offers its markers' template positions
 /// (provenance <see cref="SampleProvenance.Skeleton"/>) with a standard deviation that grows with the time
-/// hidden. After each frame every segment's pose (tracked or placed) and every joint centre are readable
+/// hidden, from an honest floor: while a segment is tracked, each frame it is also placed as if hidden (from
+/// its neighbours' joint centres, the twist a prior-horizon stale) and the RMS of that placement's error per
+/// marker is kept (<see cref="PlacementSdMetres"/>); the offer is never below it plus the growth. After each frame every segment's pose (tracked or placed) and every joint centre are readable
 /// here (metres, the source's axes). Allocation-free per frame; not thread-safe.
 /// </summary>
 public sealed class SkeletonStage : IFrameStage
@@ -22,6 +24,11 @@ public sealed class SkeletonStage : IFrameStage
     private readonly Vec3[] _jointCentres;
     private readonly double _baseSd;
     private readonly double _growth;
+    private readonly int _memory;
+    private readonly Vec3[] _placement;
+    private readonly double[] _placementMs;
+    private readonly int[] _placementCount;
+    private double _pooledPlacementSd = double.NaN;
 
     /// <summary>Creates the stage; <paramref name="rigid"/> must run in the same session (it runs first).</summary>
     public SkeletonStage(RigidBodyStage rigid)
@@ -32,6 +39,10 @@ public sealed class SkeletonStage : IFrameStage
         _jointCentres = new Vec3[rigid.Model.Joints.Count];
         _baseSd = rigid.Options.SkeletonBaseSdMetres;
         _growth = rigid.Options.SkeletonSdGrowthMetresPerSecond;
+        _memory = Math.Max(1, rigid.Options.ObservedErrorMemorySamples);
+        _placement = new Vec3[rigid.Solver.LayoutMarkerCount];
+        _placementMs = new double[rigid.Solver.LayoutMarkerCount];
+        _placementCount = new int[rigid.Solver.LayoutMarkerCount];
         Array.Fill(_jointCentres, Vec3.Missing);
     }
 
@@ -92,8 +103,72 @@ public sealed class SkeletonStage : IFrameStage
             {
                 sd = observed + drift;
             }
+            // Nor better than the skeleton's own placement of this segment has shown while it was tracked.
+            var placedSd = PlacementSdMetres(i);
+            if (double.IsNaN(placedSd))
+            {
+                // Its own placement never seen yet (a model just learned, or its neighbours never all tracked):
+                // the placement error seen over the whole body, or no offer before any was seen.
+                placedSd = _pooledPlacementSd;
+                if (double.IsNaN(placedSd))
+                {
+                    continue;
+                }
+            }
+            if (placedSd + drift > sd)
+            {
+                sd = placedSd + drift;
+            }
             context.OfferEstimate(i, predicted[i], sd, SampleProvenance.Skeleton);
         }
+        ObservePlacements(context);
+    }
+
+    /// <summary>
+    /// Per axis, metres: the RMS error the skeleton's placement of this marker has shown, its segment placed from
+    /// its tracked neighbours' joint centres as if hidden and compared with the accepted measurement (an
+    /// exponentially weighted mean over the last <see cref="RigidBodyStageOptions.ObservedErrorMemorySamples"/>
+    /// samples). NaN before the first sample.
+    /// </summary>
+    internal double PlacementSdMetres(int marker) =>
+        _placementCount[marker] == 0 ? double.NaN : Math.Sqrt(_placementMs[marker] / 3);
+
+    private void ObservePlacements(RepairContext context)
+    {
+        var rigid = _rigid.Solver;
+        var status = context.Status;
+        var raw = context.Measurements;
+        for (var s = 0; s < rigid.SegmentCount; s++)
+        {
+            if (!_solver.TryPlaceTracked(s, out var pose))
+            {
+                continue;
+            }
+            _solver.PlaceMarkers(s, pose, _placement);
+            var start = rigid.MarkerStart(s);
+            for (var k = start; k < start + rigid.MarkerCount(s); k++)
+            {
+                var i = rigid.SlotOfModelMarker(k);
+                if (i < 0 || !RigidBodyStage.IsAccepted(status[i]) || !raw[i].IsValid || !_placement[i].IsValid)
+                {
+                    continue;
+                }
+                var e2 = (_placement[i] - raw[i]).LengthSquared;
+                var count = _placementCount[i] < _memory ? ++_placementCount[i] : _memory;
+                _placementMs[i] += (e2 - _placementMs[i]) / count;
+            }
+        }
+        double sum = 0;
+        var markers = 0;
+        for (var i = 0; i < _placementMs.Length; i++)
+        {
+            if (_placementCount[i] > 0)
+            {
+                sum += _placementMs[i];
+                markers++;
+            }
+        }
+        _pooledPlacementSd = markers == 0 ? double.NaN : Math.Sqrt(sum / markers / 3);
     }
 
     /// <inheritdoc />
@@ -101,5 +176,8 @@ public sealed class SkeletonStage : IFrameStage
     {
         _solver.Reset();
         Array.Fill(_jointCentres, Vec3.Missing);
+        Array.Clear(_placementMs);
+        Array.Clear(_placementCount);
+        _pooledPlacementSd = double.NaN;
     }
 }
