@@ -295,6 +295,15 @@ public sealed class RepairSessionTests
             Corruption.Gap(take, m, 600 + 37 * m, 50 + m);
         }
         Corruption.Swap(take, 3, Corruption.Nearest(truth, 3, 1500), 1500, 40);
+        // A first session runs every code path of the take once (gaps, spikes, the swap), so the measured run
+        // sees no one-time costs of the runtime (type loading, tiered JIT), whatever ran before in this process.
+        var warm = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default);
+        var warmFrame = warm.CreateFrame();
+        for (var f = 0; f < take.FrameCount; f++)
+        {
+            Load(warmFrame, take, f);
+            warm.Process(warmFrame);
+        }
         var session = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default);
         var frame = session.CreateFrame();
         for (var f = 0; f < 300; f++)
