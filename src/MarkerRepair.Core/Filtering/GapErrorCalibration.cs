@@ -9,7 +9,10 @@ namespace MarkerRepair.Core.Filtering;
 /// predicted variance, is averaged per gap-age bucket (2-3, 4-7 and 8-12 frames ahead). The square root of
 /// that mean (at least 1) scales the standard deviation the filter offers at that gap age (and beyond the
 /// cycle, the last bucket's): a constant-velocity extrapolation of fast, turning motion errs far more than
-/// its covariance says, and the fusion must see it. Positions metres, times seconds. Preallocated: nothing
+/// its covariance says, and the fusion must see it. The shadows are a diagnostic: at most
+/// <see cref="RestartsPerFrame"/> of them are (re)started per frame, the markers taking turns in index order
+/// (<see cref="TakeTurn"/>, deterministic), so at most that many times <see cref="CycleFrames"/> + 1 run at once;
+/// each bucket's memory is counted in samples. Positions metres, times seconds. Preallocated: nothing
 /// here allocates after construction. Not thread-safe.
 /// </summary>
 internal sealed class GapErrorCalibration
@@ -20,6 +23,9 @@ internal sealed class GapErrorCalibration
     private const int Buckets = 3;
 
     private readonly int _memory;
+    private readonly int _restartsPerFrame;
+    private int _turnCursor;
+    private int _turnsLeft;
     private readonly MarkerKalmanFilter[] _shadow;
     private readonly bool[] _running;
     private readonly long[] _startTick;
@@ -30,12 +36,16 @@ internal sealed class GapErrorCalibration
     private readonly int[] _nisCount;
 
     /// <summary>Creates the calibration of <paramref name="markers"/> markers, each bucket remembering about
-    /// <paramref name="memorySamples"/> samples (exponentially weighted).</summary>
-    public GapErrorCalibration(int markers, int memorySamples = 32)
+    /// <paramref name="memorySamples"/> samples (exponentially weighted), at most <paramref name="restartsPerFrame"/>
+    /// shadows restarted per frame.</summary>
+    public GapErrorCalibration(int markers, int memorySamples = 32, int restartsPerFrame = 1)
     {
         ArgumentOutOfRangeException.ThrowIfNegative(markers);
         ArgumentOutOfRangeException.ThrowIfLessThan(memorySamples, 1);
+        ArgumentOutOfRangeException.ThrowIfLessThan(restartsPerFrame, 1);
         _memory = memorySamples;
+        _restartsPerFrame = restartsPerFrame;
+        _turnsLeft = restartsPerFrame;
         _shadow = new MarkerKalmanFilter[markers];
         _running = new bool[markers];
         _startTick = new long[markers];
@@ -55,6 +65,34 @@ internal sealed class GapErrorCalibration
         <= 7 => 1,
         _ => 2,
     };
+
+    /// <summary>Shadows that may be (re)started per frame.</summary>
+    public int RestartsPerFrame => _restartsPerFrame;
+
+    /// <summary>Starts a frame's turns: when the last frame did not use them all (no marker at or after the cursor was
+    /// due), the turns wrap round to marker 0.</summary>
+    public void BeginFrame()
+    {
+        if (_turnsLeft > 0)
+        {
+            _turnCursor = 0;
+        }
+        _turnsLeft = _restartsPerFrame;
+    }
+
+    /// <summary>Asked (markers in ascending index order within a frame) for a marker whose shadow is
+    /// <see cref="Due"/>: true, and the turn taken, when it is marker <paramref name="i"/>'s turn to restart its
+    /// shadow this frame (at or after the round-robin cursor, and turns left).</summary>
+    public bool TakeTurn(int i)
+    {
+        if (_turnsLeft <= 0 || i < _turnCursor)
+        {
+            return false;
+        }
+        _turnsLeft--;
+        _turnCursor = i + 1;
+        return true;
+    }
 
     /// <summary>True when marker <paramref name="i"/>'s shadow is not running or has run its cycle at
     /// <paramref name="tick"/>: it may be restarted.</summary>
@@ -144,5 +182,7 @@ internal sealed class GapErrorCalibration
         Array.Clear(_running);
         Array.Clear(_nisMean);
         Array.Clear(_nisCount);
+        _turnCursor = 0;
+        _turnsLeft = _restartsPerFrame;
     }
 }

@@ -688,6 +688,7 @@ public sealed class RepairSession
         var meanWeight = _ks.MeanVelocityWeight(dt);
         var spreadWeight = KalmanSettings.VelocitySpreadWeight(dt);
         var releaseWeight = _acceleration.ReleaseWeight(dt);
+        _gapCalibration.BeginFrame();
         for (var i = 0; i < _n; i++)
         {
             var st = ctx.StatusArray[i];
@@ -749,7 +750,7 @@ public sealed class RepairSession
                 _lastUpdateTime[i] = t;
                 _anchorPosition[i] = f.Position;
                 _anchorVelocity[i] = f.Velocity;
-                if (_gapCalibration.Due(i, _tick))
+                if (_gapCalibration.Due(i, _tick) && _gapCalibration.TakeTurn(i))
                 {
                     _gapCalibration.Restart(i, _tick, t, f, _meanVelocity[i], _velocityVariance[i]);
                 }

@@ -58,6 +58,9 @@ internal sealed class RigidBodySolver
     private readonly bool[] _misTracked;
     private readonly int[] _looCursor;
 
+    // Leave-one-out round robin over the segments (a position in the solve order): one fitted segment per frame.
+    private int _looOrderCursor;
+
     // Scratch for one segment's fit.
     private readonly Vec3[] _fitTemplate;
     private readonly Vec3[] _fitMeasured;
@@ -195,8 +198,9 @@ internal sealed class RigidBodySolver
     public ReadOnlySpan<bool> MisTracked => _misTracked;
 
     /// <summary>Per layout marker: the distance (metres) between its accepted measurement and its template placed by
-    /// a fit of its segment WITHOUT it (leave one out: what the fill would have been had it been hidden), for one
-    /// measured marker per fitted segment per frame in turn; NaN for the others.</summary>
+    /// a fit of its segment WITHOUT it (leave one out: what the fill would have been had it been hidden), for ONE
+    /// marker per frame: the segments take turns (the next fitted segment with two or more kept markers in solve
+    /// order, deterministic), and within a segment its kept markers take turns; NaN for all the others.</summary>
     public ReadOnlySpan<double> LeaveOneOutDeviationMetres => _looDeviation;
 
     /// <summary>Per model joint its centre this frame, metres (mean of the two segments' placements where both are tracked); Missing when neither is.</summary>
@@ -260,6 +264,7 @@ internal sealed class RigidBodySolver
         Array.Fill(_deviation, double.NaN);
         Array.Fill(_looDeviation, double.NaN);
         Array.Clear(_looCursor);
+        _looOrderCursor = 0;
         Array.Clear(_misTracked);
         Array.Fill(_jointCentre, Vec3.Missing);
         Array.Clear(_learnCount);
@@ -286,9 +291,20 @@ internal sealed class RigidBodySolver
         Array.Fill(_deviation, double.NaN);
         Array.Fill(_looDeviation, double.NaN);
         Array.Clear(_misTracked);
-        foreach (var s in _order)
+        var looDone = false;
+        for (var p = 0; p < _order.Length; p++)
         {
-            SolveSegment(s, measured, weights, predicted, predictedWeights);
+            // Only the first eligible segment at or after the round-robin cursor runs the (diagnostic) leave-one-out.
+            var looRan = SolveSegment(_order[p], measured, weights, predicted, predictedWeights, !looDone && p >= _looOrderCursor);
+            if (looRan)
+            {
+                looDone = true;
+                _looOrderCursor = p + 1;
+            }
+        }
+        if (!looDone || _looOrderCursor >= _order.Length)
+        {
+            _looOrderCursor = 0;
         }
         for (var s = 0; s < SegmentCount; s++)
         {
@@ -320,7 +336,9 @@ internal sealed class RigidBodySolver
         }
     }
 
-    private void SolveSegment(int s, ReadOnlySpan<Vec3> measured, ReadOnlySpan<double> weights, ReadOnlySpan<Vec3> predicted, ReadOnlySpan<double> predictedWeights)
+    /// <summary>Fits segment <paramref name="s"/>; runs its leave-one-out when <paramref name="leaveOneOut"/> and it is
+    /// fitted with two or more kept markers. True when the leave-one-out ran.</summary>
+    private bool SolveSegment(int s, ReadOnlySpan<Vec3> measured, ReadOnlySpan<double> weights, ReadOnlySpan<Vec3> predicted, ReadOnlySpan<double> predictedWeights, bool leaveOneOut)
     {
         _pose[s] = RigidTransform.Missing;
         _quality[s] = SegmentFitQuality.None;
@@ -420,7 +438,7 @@ internal sealed class RigidBodySolver
         }
         if (measuredCount == 0)
         {
-            return;
+            return false;
         }
 
         var hornOptions = HornOptions.WithPrior(prior);
@@ -430,7 +448,7 @@ internal sealed class RigidBodySolver
         var w8 = _fitWeight.AsSpan(0, n);
         if (!HornSolver.TrySolve(template, points, w8, hornOptions, out var fit))
         {
-            return;
+            return false;
         }
 
         // Mis-tracks: leave one out while a measured marker is outside its allowance. Candidates that
@@ -476,7 +494,7 @@ internal sealed class RigidBodySolver
             if (bestIndex < 0)
             {
                 ClearFlags(measuredCount);
-                return; // cannot tell which marker is wrong
+                return false; // cannot tell which marker is wrong
             }
             _fitWeight[bestIndex] = 0;
             _misTracked[_slot[_fitModelIndex[bestIndex]]] = true;
@@ -485,20 +503,22 @@ internal sealed class RigidBodySolver
             if (measuredCount - removed <= 0)
             {
                 ClearFlags(measuredCount);
-                return;
+                return false;
             }
         }
         if (fit.RmsResidualMetres > _options.MaxFitRmsMetres)
         {
             ClearFlags(measuredCount);
-            return;
+            return false;
         }
 
         _pose[s] = fit.Pose;
         var kept = measuredCount - removed;
-        if (kept >= 2)
+        var looRan = false;
+        if (leaveOneOut && kept >= 2)
         {
             LeaveOneOut(s, measuredCount, n, jointEntry, hornOptions);
+            looRan = true;
         }
         _used[s] = kept;
         _quality[s] = kept >= 3 && !fit.UsedPrior ? SegmentFitQuality.Full : SegmentFitQuality.Partial;
@@ -523,6 +543,7 @@ internal sealed class RigidBodySolver
                 Learn(k, fit.Pose.ApplyInverse(measured[slot]));
             }
         }
+        return looRan;
     }
 
     /// <summary>The largest excess of a measured marker's deviation over its allowance (negative: all within).</summary>
@@ -549,7 +570,7 @@ internal sealed class RigidBodySolver
     /// <summary>
     /// The observed error of a fill: takes the next kept measured marker of segment <paramref name="s"/> in turn out
     /// of the fit (completed by the parent's joint when that leaves fewer than three, as a fill would be) and records
-    /// how far its template then lands from its measurement. One extra Horn solve per segment and frame.
+    /// how far its template then lands from its measurement. One extra Horn solve, for one segment per frame.
     /// </summary>
     private void LeaveOneOut(int s, int measuredCount, int n, int jointEntry, in HornOptions hornOptions)
     {

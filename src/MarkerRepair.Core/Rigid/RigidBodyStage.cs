@@ -190,7 +190,13 @@ public sealed class RigidBodyStage : IFrameStage
             // The spread already holds the marker's own noise: the template prediction is at least as good.
             var variance = (spread * spread + rms * rms / used) / 3;
             // Honest: never below the error this marker's fill has shown on frames where it was measured.
-            var sd = Math.Max(Math.Max(Math.Sqrt(variance), MinSdMetres), ObservedSdMetres(i));
+            // (NaN before its first leave-one-out sample: no floor yet; Math.Max would propagate the NaN.)
+            var sd = Math.Max(Math.Sqrt(variance), MinSdMetres);
+            var observedSd = ObservedSdMetres(i);
+            if (observedSd > sd)
+            {
+                sd = observedSd;
+            }
             if (quality[s] == SegmentFitQuality.Partial)
             {
                 // The unobserved twist drifts from its prior: the longer since a full fit, the less certain.

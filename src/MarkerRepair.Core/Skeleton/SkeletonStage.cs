@@ -12,9 +12,9 @@ namespace MarkerRepair.Core.Skeleton;
 /// centres with FABRIK, bone lengths kept, the twist about the bone from the filter's prediction early in the
 /// gap and from the last known relative rotation later, and offers its markers' template positions
 /// (provenance <see cref="SampleProvenance.Skeleton"/>) with a standard deviation that grows with the time
-/// hidden, from an honest floor: while a segment is tracked, each frame it is also placed as if hidden (from
-/// its neighbours' joint centres, the twist a prior-horizon stale) and the RMS of that placement's error per
-/// marker is kept (<see cref="PlacementSdMetres"/>); the offer is never below it plus the growth. After each frame every segment's pose (tracked or placed) and every joint centre are readable
+/// hidden, from an honest floor: while a segment is tracked, it is also placed as if hidden (from
+/// its neighbours' joint centres, the twist a prior-horizon stale; one segment per frame, the segments taking
+/// turns deterministically) and the RMS of that placement's error per marker is kept (<see cref="PlacementSdMetres"/>); the offer is never below it plus the growth. After each frame every segment's pose (tracked or placed) and every joint centre are readable
 /// here (metres, the source's axes). Allocation-free per frame; not thread-safe.
 /// </summary>
 public sealed class SkeletonStage : IFrameStage
@@ -29,6 +29,7 @@ public sealed class SkeletonStage : IFrameStage
     private readonly double[] _placementMs;
     private readonly int[] _placementCount;
     private double _pooledPlacementSd = double.NaN;
+    private int _placementCursor;
 
     /// <summary>Creates the stage; <paramref name="rigid"/> must run in the same session (it runs first).</summary>
     public SkeletonStage(RigidBodyStage rigid)
@@ -138,12 +139,16 @@ public sealed class SkeletonStage : IFrameStage
         var rigid = _rigid.Solver;
         var status = context.Status;
         var raw = context.Measurements;
-        for (var s = 0; s < rigid.SegmentCount; s++)
+        var segments = rigid.SegmentCount;
+        // A diagnostic: one segment placed per frame, the next one that can be (round robin from the cursor).
+        for (var step = 0; step < segments; step++)
         {
+            var s = (_placementCursor + step) % segments;
             if (!_solver.TryPlaceTracked(s, out var pose))
             {
                 continue;
             }
+            _placementCursor = (s + 1) % segments;
             _solver.PlaceMarkers(s, pose, _placement);
             var start = rigid.MarkerStart(s);
             for (var k = start; k < start + rigid.MarkerCount(s); k++)
@@ -157,6 +162,7 @@ public sealed class SkeletonStage : IFrameStage
                 var count = _placementCount[i] < _memory ? ++_placementCount[i] : _memory;
                 _placementMs[i] += (e2 - _placementMs[i]) / count;
             }
+            break;
         }
         double sum = 0;
         var markers = 0;
@@ -179,5 +185,6 @@ public sealed class SkeletonStage : IFrameStage
         Array.Clear(_placementMs);
         Array.Clear(_placementCount);
         _pooledPlacementSd = double.NaN;
+        _placementCursor = 0;
     }
 }

@@ -120,4 +120,27 @@ public sealed class GapErrorCalibrationTests
         c.Stop(0);
         Assert.True(c.Due(0, 11));
     }
+
+    [Fact]
+    public void TakeTurn_RestartsPerFrame_MarkersInTurn_WrappingRound()
+    {
+        var c = new GapErrorCalibration(4, restartsPerFrame: 2);
+        var taken = new List<string>();
+        for (var frame = 0; frame < 4; frame++)
+        {
+            c.BeginFrame();
+            var row = new List<int>();
+            for (var i = 0; i < 4; i++)
+            {
+                // Marker 2 is never measured (never asks).
+                if (i != 2 && c.TakeTurn(i))
+                {
+                    row.Add(i);
+                }
+            }
+            taken.Add(string.Join(",", row));
+        }
+        // Frame 0: 0,1 (turns used up). Frame 1: 3 only (turn left: wraps). Frame 2: 0,1. Frame 3: 3.
+        Assert.Equal(["0,1", "3", "0,1", "3"], taken);
+    }
 }

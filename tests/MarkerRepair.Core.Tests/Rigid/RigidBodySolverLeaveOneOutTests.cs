@@ -10,15 +10,22 @@ public sealed class RigidBodySolverLeaveOneOutTests
     private static readonly Lazy<Take> Clean = new(() => CalibratedFigure.Figure.MakeTake(seconds: 3, rateHz: 120, noiseSdMetres: 0.0005, gapFraction: 0, seed: 9));
 
     [Fact]
-    public void LeaveOneOut_VisitsEveryMarkerInTurn_AndIsSmallOnARigidFrame()
+    public void LeaveOneOut_OneMarkerPerFrame_VisitsEveryMarkerInTurn_AndIsSmallOnARigidFrame()
     {
         var take = Clean.Value;
         var solver = new RigidBodySolver(CalibratedFigure.Model, take.MarkerNames);
         var seen = new bool[take.MarkerCount];
-        for (var round = 0; round < 12; round++)
+        var largest = 0;
+        for (var s = 0; s < solver.SegmentCount; s++)
+        {
+            largest = Math.Max(largest, solver.MarkerCount(s));
+        }
+        // Segments take turns (one per frame), and within a segment its markers: every one within segments x markers.
+        var rounds = solver.SegmentCount * largest;
+        for (var round = 0; round < rounds; round++)
         {
             solver.Solve(take.Frame(100), [], [], []);
-            var perSegment = new int[solver.SegmentCount];
+            var perFrame = 0;
             for (var i = 0; i < take.MarkerCount; i++)
             {
                 var d = solver.LeaveOneOutDeviationMetres[i];
@@ -27,10 +34,10 @@ public sealed class RigidBodySolverLeaveOneOutTests
                     continue;
                 }
                 seen[i] = true;
-                perSegment[solver.SegmentOfMarker[i]]++;
+                perFrame++;
                 Assert.True(d < 0.006, $"{take.MarkerNames[i]}: {d * 1000:F2} mm");
             }
-            Assert.All(perSegment, c => Assert.True(c <= 1));
+            Assert.Equal(1, perFrame);
         }
         for (var i = 0; i < take.MarkerCount; i++)
         {
@@ -53,7 +60,7 @@ public sealed class RigidBodySolverLeaveOneOutTests
         frame[m] = clean + new Vec3(0.006, 0, 0);
         var loo = double.NaN;
         var inFit = double.NaN;
-        for (var round = 0; round < 12 && double.IsNaN(loo); round++)
+        for (var round = 0; round < 200 && double.IsNaN(loo); round++)
         {
             solver.Solve(frame, [], [], []);
             loo = solver.LeaveOneOutDeviationMetres[m];

@@ -125,6 +125,11 @@ public sealed class SkeletonSolverTests(ITestOutputHelper output)
             rigid.Solve(frames[f], [], [], []);
             skeleton.Solve(predicted);
         }
+        for (var r = 0; r < 50; r++)
+        {
+            rigid.Solve(frames[15], [], [], []);
+            skeleton.Solve(predicted);
+        }
         var before = GC.GetAllocatedBytesForCurrentThread();
         for (var r = 0; r < 50; r++)
         {
