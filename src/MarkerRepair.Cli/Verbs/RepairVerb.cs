@@ -25,7 +25,7 @@ internal static class RepairVerb
         var report = new Option<string?>("--report") { Description = "Write a JSON report: per marker, samples measured, filled, corrected and unavailable, and the events (gap start/end, jump, swap) with frame numbers." };
         var plots = new Option<string?>("--plots") { Description = "Write PNG motion curves (x, y, z against time) of the most-repaired markers, before and after, into this folder." };
         var maxGap = new Option<int?>("--max-gap") { Description = "Longest gap, in frames, that is filled; beyond it the marker is reported unavailable (default 240)." };
-        var maxSd = new Option<double?>("--max-sd") { Description = "Largest estimate standard deviation, in mm, that is still reported (default 250)." };
+        var maxSd = new Option<double?>("--max-sd") { Description = "Largest estimate standard deviation, in mm, that is still reported (default 500)." };
         var velocityFrames = new Option<int?>("--velocity-frames") { Description = "k of the piecewise velocity: the velocity is sampled from positions k frames apart (default 4; 1 = consecutive frames)." };
         var filterOnly = new Option<bool>("--filter-only") { Description = "Run the Kalman filter and detection alone (no rigid-body, skeleton or relabelling stages)." };
         var smooth = new Option<bool>("--smooth") { Description = "Offline mode: also smooth measured samples (off by default: clean samples pass through unchanged)." };
@@ -33,7 +33,8 @@ internal static class RepairVerb
         var command = new Command(
             "repair",
             "Repair a take: fill gaps, correct jumps and undo swaps. --mode realtime (default) is strictly causal, exactly what runs live. " +
-            "--mode offline uses the whole take (forward filter plus a Rauch-Tung-Striebel smoother to fill gaps from both sides). " +
+            "--mode offline uses the whole take (a body model calibrated on all of it, forward and time-reversed passes blended, and a Rauch-Tung-Striebel smoother). " +
+            "Without --model the body model is learned from the take (causally, from the frames seen so far, in realtime mode). " +
             "Every marker and frame is kept; samples that could not be estimated stay empty (CSV, TRC) or invalid (C3D residual -1).")
         {
             input, output, mode, model, report, plots, maxGap, maxSd, velocityFrames, smooth, filterOnly, units,
