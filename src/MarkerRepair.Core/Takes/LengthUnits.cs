@@ -14,6 +14,15 @@ public static class LengthUnits
         _ => throw new ArgumentOutOfRangeException(nameof(unit)),
     };
 
+    /// <summary>How many units make one metre: 1, 100 or 1000 (exact, unlike 1 / <see cref="MetresPer"/>).</summary>
+    public static double UnitsPerMetre(LengthUnit unit) => unit switch
+    {
+        LengthUnit.Metres => 1.0,
+        LengthUnit.Millimetres => 1000.0,
+        LengthUnit.Centimetres => 100.0,
+        _ => throw new ArgumentOutOfRangeException(nameof(unit)),
+    };
+
     /// <summary>Parses the unit names seen in C3D POINT:UNITS, Motive CSV "Length Units" and TRC "Units":
     /// m, mm, cm, Meters, Millimeters, Centimeters (any case, British spellings too).</summary>
     public static bool TryParse(string? text, out LengthUnit unit)

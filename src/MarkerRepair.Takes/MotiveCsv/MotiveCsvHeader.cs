@@ -1,7 +1,7 @@
 using System.Globalization;
 using System.Text;
 using MarkerRepair.Takes.Io;
-using MarkerRepair.Takes.MotiveCsv.Text;
+using MarkerRepair.Takes.Io.Text;
 
 namespace MarkerRepair.Takes.MotiveCsv;
 

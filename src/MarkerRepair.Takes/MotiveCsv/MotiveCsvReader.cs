@@ -2,7 +2,7 @@ using System.Globalization;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Takes.Io;
-using MarkerRepair.Takes.MotiveCsv.Text;
+using MarkerRepair.Takes.Io.Text;
 
 namespace MarkerRepair.Takes.MotiveCsv;
 

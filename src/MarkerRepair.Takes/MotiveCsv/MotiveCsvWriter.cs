@@ -1,7 +1,7 @@
 using System.Globalization;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Takes;
-using MarkerRepair.Takes.MotiveCsv.Text;
+using MarkerRepair.Takes.Io.Text;
 
 namespace MarkerRepair.Takes.MotiveCsv;
 

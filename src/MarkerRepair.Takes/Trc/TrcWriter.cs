@@ -1,6 +1,6 @@
 using System.Globalization;
 using MarkerRepair.Core.Takes;
-using MarkerRepair.Takes.MotiveCsv.Text;
+using MarkerRepair.Takes.Io.Text;
 
 namespace MarkerRepair.Takes.Trc;
 

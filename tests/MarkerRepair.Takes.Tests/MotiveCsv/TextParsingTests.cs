@@ -1,7 +1,7 @@
 using System.Globalization;
 using System.Text;
 using FsCheck.Xunit;
-using MarkerRepair.Takes.MotiveCsv.Text;
+using MarkerRepair.Takes.Io.Text;
 
 namespace MarkerRepair.Takes.Tests.MotiveCsv;
 

@@ -1,4 +1,4 @@
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>
 /// Walks the cells of one delimited record (CSV or tab-separated) as spans into the line: no

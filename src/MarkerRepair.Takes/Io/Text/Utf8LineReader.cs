@@ -1,4 +1,4 @@
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>
 /// Reads a UTF-8 text stream record by record into a reused byte buffer: no allocation per line.

@@ -1,6 +1,6 @@
 using MarkerRepair.Core.Takes;
 
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>
 /// Copies a take into one with another frame count (text readers allocate a take for the expected

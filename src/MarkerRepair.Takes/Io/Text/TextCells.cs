@@ -1,7 +1,7 @@
 using System.Globalization;
 using System.Text;
 
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>Parsing helpers for cells of delimited text held as UTF-8 spans.</summary>
 internal static class TextCells

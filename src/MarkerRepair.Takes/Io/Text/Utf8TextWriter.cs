@@ -1,7 +1,7 @@
 using System.Globalization;
 using System.Text;
 
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>
 /// Buffered UTF-8 text output for take writers: numbers are formatted straight into a reused byte

@@ -1,4 +1,4 @@
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>
 /// How many frames a text reader allocates up front: the header's stated count when the rest of the

@@ -1,6 +1,6 @@
 using MarkerRepair.Core.Takes;
 
-namespace MarkerRepair.Takes.MotiveCsv.Text;
+namespace MarkerRepair.Takes.Io.Text;
 
 /// <summary>Exact unit factors for text readers and writers: a value in the file is
 /// <c>metres * UnitsPerMetre</c>. Dividing by 1000 (not multiplying by 0.001) keeps millimetre text
@@ -8,13 +8,7 @@ namespace MarkerRepair.Takes.MotiveCsv.Text;
 internal static class UnitScale
 {
     /// <summary>How many file units make a metre: 1, 100 or 1000.</summary>
-    public static double UnitsPerMetre(LengthUnit unit) => unit switch
-    {
-        LengthUnit.Metres => 1.0,
-        LengthUnit.Centimetres => 100.0,
-        LengthUnit.Millimetres => 1000.0,
-        _ => throw new ArgumentOutOfRangeException(nameof(unit), unit, "unknown length unit"),
-    };
+    public static double UnitsPerMetre(LengthUnit unit) => LengthUnits.UnitsPerMetre(unit);
 
     /// <summary>Decimals written for lengths in <paramref name="unit"/>: nanometre resolution in every unit
     /// (6 in mm as Motive writes, 7 in cm, 9 in m), so a float32 C3D value survives a text round trip.</summary>
