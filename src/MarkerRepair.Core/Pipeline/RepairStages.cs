@@ -1,5 +1,6 @@
 using MarkerRepair.Core.Model;
 using MarkerRepair.Core.Online;
+using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 
 namespace MarkerRepair.Core.Pipeline;
@@ -13,6 +14,8 @@ namespace MarkerRepair.Core.Pipeline;
 /// refined as the take goes on (first after 2 s, then at 4, 8, 16 s, ...).</item>
 /// <item>Offline without one: the model is calibrated on the whole take.</item>
 /// </list>
+/// Beside them, always, the <see cref="DonorFillStage"/>: gap fills from the markers that have moved rigidly with
+/// the hidden one, for markers no segment holds or whose segment is hidden too.
 /// </summary>
 public static class RepairStages
 {
@@ -24,9 +27,10 @@ public static class RepairStages
     {
         if (model is not null || mode == RepairMode.Offline)
         {
-            return BodyModelStages.ForTake(model);
+            var modelStages = BodyModelStages.ForTake(model);
+            return take => WithDonorFill(modelStages(take), take.MarkerCount, take.FrameRateHz);
         }
-        return take => new OnlineModelLearner(take.MarkerNames, take.FrameRateHz, background: false).Stages;
+        return take => WithDonorFill(new OnlineModelLearner(take.MarkerNames, take.FrameRateHz, background: false).Stages, take.MarkerCount, take.FrameRateHz);
     }
 
     /// <summary>
@@ -47,15 +51,34 @@ public static class RepairStages
         {
             throw new ArgumentOutOfRangeException(nameof(frameRateHz), frameRateHz, "frame rate must be positive and finite");
         }
+        IReadOnlyList<IFrameStage> stages;
         if (model is null)
         {
-            return new OnlineModelLearner(markerNames, frameRateHz, background: true).Stages;
+            stages = new OnlineModelLearner(markerNames, frameRateHz, background: true).Stages;
         }
-        if (learnUncovered && Uncovered(model, markerNames) >= 3)
+        else if (learnUncovered && Uncovered(model, markerNames) >= 3)
         {
-            return new OnlineModelLearner(markerNames, frameRateHz, background: true, fixedModel: model).Stages;
+            stages = new OnlineModelLearner(markerNames, frameRateHz, background: true, fixedModel: model).Stages;
         }
-        return BodyModelStages.Create(model, markerNames);
+        else
+        {
+            stages = BodyModelStages.Create(model, markerNames);
+        }
+        return WithDonorFill(stages, markerNames.Count, frameRateHz);
+    }
+
+    /// <summary>The stages with a <see cref="DonorFillStage"/> appended (it runs after the segment fits at
+    /// <see cref="FrameStagePoint.RigidBody"/>; the fusion keeps whichever estimate is the more certain) and its
+    /// <see cref="DistanceGuardStage"/> (after the skeleton: estimates the body's reach rules out lose certainty).</summary>
+    public static IReadOnlyList<IFrameStage> WithDonorFill(IReadOnlyList<IFrameStage> stages, int markerCount, double frameRateHz, DonorFillOptions? options = null)
+    {
+        ArgumentNullException.ThrowIfNull(stages);
+        var list = new List<IFrameStage>(stages.Count + 2);
+        list.AddRange(stages);
+        var donors = new DonorFillStage(markerCount, frameRateHz, options);
+        list.Add(donors);
+        list.Add(new DistanceGuardStage(donors));
+        return list;
     }
 
     /// <summary>How many of the layout's markers no segment of <paramref name="model"/> holds.</summary>

@@ -26,6 +26,7 @@ internal sealed class RigidBodySolver
     private readonly int[] _order;
     private readonly RigidTransform[] _pose;
     private readonly SegmentFitQuality[] _quality;
+    private readonly bool[] _twistObserved;
     private readonly double[] _rms;
     private readonly int[] _used;
     private readonly Quat[] _lastRotation;
@@ -95,6 +96,7 @@ internal sealed class RigidBodySolver
         _order = (int[])model.Order.Clone();
         _pose = new RigidTransform[segments];
         _quality = new SegmentFitQuality[segments];
+        _twistObserved = new bool[segments];
         _rms = new double[segments];
         _used = new int[segments];
         _lastRotation = new Quat[segments];
@@ -201,6 +203,10 @@ internal sealed class RigidBodySolver
     /// <summary>Per segment the RMS residual of its fit over the markers kept, metres (NaN when not tracked).</summary>
     public ReadOnlySpan<double> RmsResidualMetres => _rms;
 
+    /// <summary>Per segment: its fit this frame determined the whole rotation from its points (three or more markers, or
+    /// fewer completed by a joint centre or predictions, not collinear); false when the twist came from the prior.</summary>
+    internal ReadOnlySpan<bool> TwistObserved => _twistObserved;
+
     /// <summary>Per segment how many measured markers its fit used.</summary>
     public ReadOnlySpan<int> MarkersUsed => _used;
 
@@ -270,6 +276,7 @@ internal sealed class RigidBodySolver
     {
         Array.Fill(_pose, RigidTransform.Missing);
         Array.Fill(_quality, SegmentFitQuality.None);
+        Array.Clear(_twistObserved);
         Array.Fill(_rms, double.NaN);
         Array.Clear(_used);
         Array.Fill(_lastRotation, Quat.Missing);
@@ -383,6 +390,7 @@ internal sealed class RigidBodySolver
     {
         _pose[s] = RigidTransform.Missing;
         _quality[s] = SegmentFitQuality.None;
+        _twistObserved[s] = false;
         _rms[s] = double.NaN;
         _used[s] = 0;
         var start = _start[s];
@@ -459,14 +467,17 @@ internal sealed class RigidBodySolver
                 return false;
             }
         }
-        if (fit.RmsResidualMetres > _options.MaxFitRmsMetres)
+        var kept = measuredCount - removed;
+        // Consensus: a template that only a minority of the segment's measured markers still fit is wrong for this
+        // pose (a segment learned from too little motion, bending now), not most of its markers mis-tracked; a fit
+        // of the few that happen to agree would place the rest anywhere, with the small residual of those few.
+        if (fit.RmsResidualMetres > _options.MaxFitRmsMetres || 2 * kept < measuredCount)
         {
             ClearFlags(measuredCount);
             return false;
         }
 
         _pose[s] = fit.Pose;
-        var kept = measuredCount - removed;
         var looRan = false;
         if (leaveOneOut && kept >= 2)
         {
@@ -475,6 +486,7 @@ internal sealed class RigidBodySolver
         }
         _used[s] = kept;
         _quality[s] = kept >= 3 && !fit.UsedPrior ? SegmentFitQuality.Full : SegmentFitQuality.Partial;
+        _twistObserved[s] = !fit.UsedPrior;
         _rms[s] = fit.RmsResidualMetres;
         for (var k = start; k < end; k++)
         {

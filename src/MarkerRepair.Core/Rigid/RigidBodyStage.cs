@@ -208,8 +208,13 @@ public sealed class RigidBodyStage : IFrameStage
             }
             if (quality[s] == SegmentFitQuality.Partial)
             {
-                // The unobserved twist drifts from its prior: the longer since a full fit, the less certain.
-                sd += _options.PartialFitSdMetres + _options.SkeletonSdGrowthMetresPerSecond * Math.Min(_solver.FramesSinceFull[s], 100_000) / context.FrameRateHz;
+                sd += _options.PartialFitSdMetres;
+                if (!_solver.TwistObserved[s])
+                {
+                    // The unobserved twist drifts from its prior: the longer since a full fit, the less certain. (Two
+                    // markers and a joint centre off their line observe it: no drift then.)
+                    sd += _options.SkeletonSdGrowthMetresPerSecond * Math.Min(_solver.FramesSinceFull[s], 100_000) / context.FrameRateHz;
+                }
             }
             var estimate = templatePredicted[i];
             var rejected = context.Status[i] == MeasurementStatus.Rejected;

@@ -442,11 +442,11 @@ internal sealed class SkeletonSolver
                 var j = _incident[_incidentStart[s] + i];
                 var p = _rigid.JointParent[j];
                 var c = _rigid.JointChild[j];
-                if (p != s && _tracked[p])
+                if (p != s && _tracked[p] && PinsJoint(p, _rigid.CentreInParent[j]))
                 {
                     _known[j] = _pose[p].Apply(_rigid.CentreInParent[j]);
                 }
-                else if (c != s && _tracked[c])
+                else if (c != s && _tracked[c] && PinsJoint(c, _rigid.CentreInChild[j]))
                 {
                     _known[j] = _pose[c].Apply(_rigid.CentreInChild[j]);
                 }
@@ -620,6 +620,20 @@ internal sealed class SkeletonSolver
             _positions[i] = _guessSum[i] / _guessWeight[i];
         }
     }
+
+    /// <summary>
+    /// Whether tracked segment <paramref name="s"/> places a joint whose centre sits at <paramref name="centre"/> in its
+    /// frame: always when its fit observed its whole rotation (three or more markers, or two and a joint centre off
+    /// their line); otherwise (a single marker, or two and a prior) only when the centre is within
+    /// <see cref="UnrotatedJointMetres"/> of the segment's origin, since the unobserved rotation would swing a farther
+    /// centre anywhere on a sphere of that radius.
+    /// </summary>
+    private bool PinsJoint(int s, Vec3 centre) =>
+        _rigid.TwistObserved[s] || centre.Length <= UnrotatedJointMetres;
+
+    /// <summary>Largest distance from a joint centre to the origin of a segment whose rotation is not observed for the
+    /// segment still to place the joint, metres.</summary>
+    internal const double UnrotatedJointMetres = 0.02;
 
     /// <summary>A node's position in segment s's frame: a joint's centre, or the origin for the hub.</summary>
     private Vec3 LocalOf(int s, int node)

@@ -1,6 +1,7 @@
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Online;
 using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Model;
 
@@ -145,11 +146,17 @@ public sealed class OnlineModelTests
     }
 
     [Fact]
-    public void RepairStages_GivesThreeStagesForEveryCase()
+    public void RepairStages_GivesTheModelStagesAndTheDonorFillForEveryCase()
     {
         var names = Walk.Value.Truth.MarkerNames;
-        Assert.Equal(3, RepairStages.ForLayout(names, 120, null).Count);
-        Assert.Equal(3, RepairStages.ForLayout(names, 120, CalibratedFigure.Model).Count);
+        foreach (var stages in new[] { RepairStages.ForLayout(names, 120, null), RepairStages.ForLayout(names, 120, CalibratedFigure.Model) })
+        {
+            // Relabel, rigid body, skeleton; then the donor fill and its guard, once each.
+            Assert.Equal(5, stages.Count);
+            Assert.Single(stages.OfType<DonorFillStage>());
+            Assert.Single(stages.OfType<DistanceGuardStage>());
+            Assert.Equal(FrameStagePoint.Skeleton, stages[^1].Point);
+        }
         Assert.NotNull(RepairStages.ForTake(RepairMode.Realtime, null));
         Assert.NotNull(RepairStages.ForTake(RepairMode.Offline, null));
         Assert.Throws<ArgumentOutOfRangeException>(() => RepairStages.ForLayout(names, 0, null));

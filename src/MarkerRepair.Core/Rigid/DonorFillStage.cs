@@ -1,0 +1,474 @@
+using MarkerRepair.Core.Frames;
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Core.Takes;
+
+namespace MarkerRepair.Core.Rigid;
+
+/// <summary>
+/// Donor fills (<see cref="FrameStagePoint.RigidBody"/>), needing no body model: a marker that stops being
+/// measured (a gap, or a rejected measurement) is carried by the markers whose distance to it has recently been
+/// the most constant, wherever they are in the body model, if there is one. At the last frame the marker was
+/// trusted, every marker's position is kept; in each frame of the gap the <see cref="DonorFillOptions.Donors"/>
+/// best-ranked donors that are measured now are fitted by Horn from those kept positions to their current ones
+/// (weighted by the constancy of their distance), and the marker's kept position is moved by the same transform.
+/// This is the gap-edge rigid fill of the post-processing tools (Vicon's and Motive's "rigid body" fill from
+/// donor markers), made causal and automatic, and it works for the markers a segmentation leaves alone (skin
+/// markers on the trunk or at a joint) and for groups that are rigid only for a while.
+/// <para>The standard deviation it offers is calibrated online, not assumed: shadow fills of measured markers
+/// (one started every <see cref="DonorFillOptions.ShadowEveryFrames"/> frames, the markers taking turns) are
+/// checked against the measurement 1, 2, 4, ... 256 frames later, and the mean square error per axis, divided by
+/// the donors' distance variance plus the measurement variance, is kept per gap age, pooled over the markers and
+/// per marker (blended with the pool until the marker has samples of its own); a fill's standard deviation is that
+/// ratio at its age times its own donors' spread. The fusion then takes this fill where it beats the filter's
+/// extrapolation and the segment fits, and leaves it where it does not. Provenance
+/// <see cref="SampleProvenance.RigidBody"/>. Positions metres. Preallocated; allocation-free per frame; not
+/// thread-safe (one session's thread).</para>
+/// </summary>
+public sealed class DonorFillStage : IFrameStage
+{
+    /// <summary>Gap-age buckets of the calibration: ages 1, 2, 4, ..., 256 frames.</summary>
+    internal const int Buckets = 9;
+
+    private const int RingFrames = 4;
+    private const int ShadowRing = 512;
+    private const int PriorSamples = 4;
+
+    /// <summary>The calibration before any shadow has been measured: RMS error per axis over the donors' distance
+    /// spread, at ages 1, 2, 4, ... 256 frames (measured on the tennis serve and the synthetic walk; conservative).</summary>
+    private static readonly double[] DefaultRatios = [0.6, 0.8, 1.2, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0];
+
+    private readonly int _n;
+    private readonly int _k;
+    private readonly DonorFillOptions _options;
+    private readonly PairDistanceStats _pairs;
+    private readonly bool[] _trusted;
+    private readonly Vec3[] _ring;
+    private readonly long[] _lastTrustedTick;
+    private readonly long[] _lastTrustedFrame;
+    private readonly bool[] _inGap;
+    private readonly bool[] _refValid;
+    private readonly Vec3[] _ref;
+    private readonly long[] _refFrame;
+    private readonly int[] _order;
+    private readonly double[] _orderSd;
+    private readonly int[] _orderCount;
+    private readonly Quat[] _lastRotation;
+    private readonly Vec3[] _template;
+    private readonly Vec3[] _current;
+    private readonly double[] _weights;
+    private readonly int[] _pick;
+    private readonly int[] _shadowMarker;
+    private readonly long[] _shadowTick;
+    private readonly Vec3[] _shadowPositions;
+    private readonly int[] _shadowDonors;
+    private readonly int[] _shadowDonorCount;
+    private readonly double[] _shadowSigma2;
+    private readonly double[] _ratioMs;
+    private readonly int[] _ratioCount;
+    private readonly double[] _ratio;
+    private readonly double[] _markerMs;
+    private readonly int[] _markerCount;
+    private readonly double[] _inverse;
+    private long _tick;
+    private int _shadowCursor;
+
+    /// <summary>Creates the stage for a marker layout.</summary>
+    /// <param name="markerCount">Markers in the session's layout.</param>
+    /// <param name="frameRateHz">The nominal frame rate, Hz.</param>
+    /// <param name="options">Tunables, or null for the defaults.</param>
+    public DonorFillStage(int markerCount, double frameRateHz, DonorFillOptions? options = null)
+    {
+        ArgumentOutOfRangeException.ThrowIfNegative(markerCount);
+        if (!(frameRateHz > 0) || !double.IsFinite(frameRateHz))
+        {
+            throw new ArgumentOutOfRangeException(nameof(frameRateHz), frameRateHz, "frame rate must be positive and finite");
+        }
+        _options = options ?? DonorFillOptions.Default;
+        _options.Validate();
+        _n = markerCount;
+        _k = _options.Donors;
+        _pairs = new PairDistanceStats(markerCount, frameRateHz, _options.WindowSeconds, _options.PairSampleRateHz);
+        _trusted = new bool[_n];
+        _ring = new Vec3[RingFrames * _n];
+        _lastTrustedTick = new long[_n];
+        _lastTrustedFrame = new long[_n];
+        _inGap = new bool[_n];
+        _refValid = new bool[_n];
+        _ref = new Vec3[_n * _n];
+        _refFrame = new long[_n];
+        _order = new int[_n * _n];
+        _orderSd = new double[_n * _n];
+        _orderCount = new int[_n];
+        _lastRotation = new Quat[_n];
+        _template = new Vec3[_k];
+        _current = new Vec3[_k];
+        _weights = new double[_k];
+        _pick = new int[_k];
+        _shadowMarker = new int[ShadowRing];
+        _shadowTick = new long[ShadowRing];
+        _shadowPositions = new Vec3[ShadowRing * (_k + 1)];
+        _shadowDonors = new int[ShadowRing * _k];
+        _shadowDonorCount = new int[ShadowRing];
+        _shadowSigma2 = new double[ShadowRing];
+        _ratioMs = new double[Buckets];
+        _ratioCount = new int[Buckets];
+        _ratio = new double[Buckets];
+        _markerMs = new double[_n * Buckets];
+        _markerCount = new int[_n * Buckets];
+        _inverse = Filtering.InverseCounts.Table(Math.Max(_options.CalibrationMemorySamples, Math.Max(PriorSamples, MarkerMemorySamples)));
+        Reset();
+    }
+
+    /// <inheritdoc />
+    public FrameStagePoint Point => FrameStagePoint.RigidBody;
+
+    /// <summary>The options.</summary>
+    public DonorFillOptions Options => _options;
+
+    /// <summary>The calibrated ratio (RMS fill error per axis over the donors' spread) at gap age
+    /// <paramref name="ageFrames"/> frames: interpolated in log2 of the age between the buckets, never decreasing with age.</summary>
+    public double ErrorRatio(long ageFrames)
+    {
+        var x = Math.Log2(Math.Max(1, ageFrames));
+        if (x >= Buckets - 1)
+        {
+            return _ratio[Buckets - 1];
+        }
+        var b = (int)x;
+        var t = x - b;
+        return _ratio[b] + (t * (_ratio[b + 1] - _ratio[b]));
+    }
+
+    /// <summary>The pair-distance statistics that rank the donors.</summary>
+    internal PairDistanceStats Pairs => _pairs;
+
+    /// <summary>Per marker: trusted (accepted and measured) in the current frame.</summary>
+    internal ReadOnlySpan<bool> Trusted => _trusted;
+
+    /// <summary>The donors of a marker in a gap, best first (empty when it is not in a gap or has none).</summary>
+    internal ReadOnlySpan<int> Ranking(int marker) =>
+        _inGap[marker] ? _order.AsSpan(marker * _n, _orderCount[marker]) : [];
+
+    /// <summary>
+    /// The ratio for marker <paramref name="marker"/> at gap age <paramref name="ageFrames"/>: per bucket its own shadows'
+    /// mean square ratio, blended with the pooled one (worth <see cref="MarkerPriorSamples"/> of its own samples), never
+    /// decreasing with age, interpolated in log2 of the age. A marker whose fills err more than the body's do (a shin
+    /// marker whose best donors are across the knee) gets its own, larger, uncertainty.
+    /// </summary>
+    public double ErrorRatio(int marker, long ageFrames)
+    {
+        var x = Math.Min(Math.Log2(Math.Max(1, ageFrames)), Buckets - 1);
+        var b = (int)x;
+        var running = 0.0;
+        var below = 0.0;
+        for (var q = 0; q <= Math.Min(b + 1, Buckets - 1); q++)
+        {
+            var c = _markerCount[(marker * Buckets) + q];
+            var ms = ((c * _markerMs[(marker * Buckets) + q]) + (MarkerPriorSamples * _ratioMs[q])) / (c + MarkerPriorSamples);
+            running = Math.Max(running, Math.Sqrt(ms));
+            if (q == b)
+            {
+                below = running;
+            }
+        }
+        return b >= Buckets - 1 ? below : below + ((x - b) * (running - below));
+    }
+
+    /// <summary>Pooled samples a marker's own calibration is blended with.</summary>
+    internal const int MarkerPriorSamples = 8;
+
+    /// <summary>Samples a marker's own calibration remembers per bucket.</summary>
+    internal const int MarkerMemorySamples = 16;
+
+    /// <summary>Shadow samples measured so far in each gap-age bucket (the prior's pseudo-samples excluded).</summary>
+    internal int CalibrationSamples(int bucket) => Math.Max(0, _ratioCount[bucket] - PriorSamples);
+
+    /// <inheritdoc />
+    public void Process(MarkerFrame frame, RepairContext context)
+    {
+        ArgumentNullException.ThrowIfNull(frame);
+        ArgumentNullException.ThrowIfNull(context);
+        var status = context.Status;
+        var raw = context.Measurements;
+        var n = _n;
+        var row = (int)(_tick % RingFrames) * n;
+        for (var i = 0; i < n; i++)
+        {
+            var trusted = RigidBodyStage.IsAccepted(status[i]) && raw[i].IsValid;
+            _trusted[i] = trusted;
+            _ring[row + i] = trusted ? raw[i] : Vec3.Missing;
+        }
+        var measurementVariance = context.MeasurementSdMetres * context.MeasurementSdMetres;
+        for (var i = 0; i < n; i++)
+        {
+            if (_trusted[i])
+            {
+                _lastTrustedTick[i] = _tick;
+                _lastTrustedFrame[i] = context.FrameNumber;
+                _inGap[i] = false;
+                _refValid[i] = false;
+                continue;
+            }
+            if (!_inGap[i])
+            {
+                _inGap[i] = true;
+                StartGap(i);
+            }
+            if (_refValid[i])
+            {
+                Fill(i, raw, context, measurementVariance);
+            }
+        }
+        if (_tick % _options.ShadowEveryFrames == 0)
+        {
+            StartShadow(raw, measurementVariance);
+        }
+        EvaluateShadows(raw, measurementVariance);
+        _pairs.Update(raw, _trusted);
+        _tick++;
+    }
+
+    /// <inheritdoc />
+    public void Reset()
+    {
+        _pairs.Reset();
+        Array.Clear(_trusted);
+        Array.Fill(_ring, Vec3.Missing);
+        Array.Fill(_lastTrustedTick, -1L);
+        Array.Clear(_lastTrustedFrame);
+        Array.Clear(_inGap);
+        Array.Clear(_refValid);
+        Array.Clear(_orderCount);
+        Array.Fill(_lastRotation, Quat.Identity);
+        Array.Fill(_shadowTick, -1L);
+        Array.Clear(_markerMs);
+        Array.Clear(_markerCount);
+        for (var b = 0; b < Buckets; b++)
+        {
+            _ratioMs[b] = DefaultRatios[b] * DefaultRatios[b];
+            _ratioCount[b] = PriorSamples;
+        }
+        UpdateRatios();
+        _tick = 0;
+        _shadowCursor = 0;
+    }
+
+    /// <summary>The marker's first untrusted frame: keep every marker's position at its last trusted frame (still in
+    /// the ring) and rank its donors by the constancy of their distance to it.</summary>
+    private void StartGap(int i)
+    {
+        _refValid[i] = false;
+        _orderCount[i] = 0;
+        var last = _lastTrustedTick[i];
+        if (last < 0 || _tick - last >= RingFrames)
+        {
+            return;
+        }
+        var n = _n;
+        var row = (int)(last % RingFrames) * n;
+        var baseIndex = i * n;
+        Array.Copy(_ring, row, _ref, baseIndex, n);
+        _refFrame[i] = _lastTrustedFrame[i];
+        var count = 0;
+        for (var j = 0; j < n; j++)
+        {
+            if (j == i || !_ref[baseIndex + j].IsValid)
+            {
+                continue;
+            }
+            var sd = _pairs.Sd(i, j);
+            if (double.IsNaN(sd))
+            {
+                continue;
+            }
+            // Insertion into the sorted ranking (ascending spread).
+            var at = count;
+            while (at > 0 && _orderSd[baseIndex + at - 1] > sd)
+            {
+                _orderSd[baseIndex + at] = _orderSd[baseIndex + at - 1];
+                _order[baseIndex + at] = _order[baseIndex + at - 1];
+                at--;
+            }
+            _orderSd[baseIndex + at] = sd;
+            _order[baseIndex + at] = j;
+            count++;
+        }
+        _orderCount[i] = count;
+        _lastRotation[i] = Quat.Identity;
+        _refValid[i] = count >= 3 && _ref[baseIndex + i].IsValid;
+    }
+
+    /// <summary>The donors' spread: the mean variance of their distances to marker <paramref name="i"/>, metres squared.</summary>
+    private double DonorVariance(int i, ReadOnlySpan<int> donors)
+    {
+        var sum = 0.0;
+        foreach (var j in donors)
+        {
+            var sd = _pairs.Sd(i, j);
+            sum += sd * sd;
+        }
+        return sum / donors.Length;
+    }
+
+    private void Fill(int i, ReadOnlySpan<Vec3> raw, RepairContext context, double measurementVariance)
+    {
+        var baseIndex = i * _n;
+        var count = _orderCount[i];
+        var k = 0;
+        for (var q = 0; q < count && k < _k; q++)
+        {
+            var j = _order[baseIndex + q];
+            if (!_trusted[j])
+            {
+                continue;
+            }
+            var sd = _orderSd[baseIndex + q];
+            _template[k] = _ref[baseIndex + j];
+            _current[k] = raw[j];
+            _weights[k] = 1.0 / ((sd * sd) + measurementVariance);
+            _pick[k] = j;
+            k++;
+        }
+        if (k < 3)
+        {
+            return;
+        }
+        if (!HornSolver.TrySolve(_template.AsSpan(0, k), _current.AsSpan(0, k), _weights.AsSpan(0, k), HornOptions.WithPrior(_lastRotation[i]), out var fit))
+        {
+            return;
+        }
+        _lastRotation[i] = fit.Pose.Rotation;
+        var estimate = fit.Pose.Apply(_ref[baseIndex + i]);
+        var age = Math.Max(1, context.FrameNumber - _refFrame[i]);
+        var sigma2 = DonorVariance(i, _pick.AsSpan(0, k)) + measurementVariance;
+        var ratio = ErrorRatio(i, age);
+        var sdOut = Math.Sqrt(measurementVariance + (ratio * ratio * sigma2));
+        context.OfferEstimate(i, estimate, sdOut, SampleProvenance.RigidBody);
+    }
+
+    /// <summary>Starts a shadow fill of the next measured marker (in turn) that has three measured donors.</summary>
+    private void StartShadow(ReadOnlySpan<Vec3> raw, double measurementVariance)
+    {
+        var slot = (int)(_tick % ShadowRing);
+        _shadowTick[slot] = -1;
+        var n = _n;
+        for (var tries = 0; tries < n; tries++)
+        {
+            var c = _shadowCursor;
+            _shadowCursor = c + 1 == n ? 0 : c + 1;
+            if (!_trusted[c])
+            {
+                continue;
+            }
+            // Its best donors measured now, as a real gap's would be, ranked in marker c's own row of the ranking
+            // (in use only while c is in a gap, and c is measured now).
+            var picked = 0;
+            var at0 = c * n;
+            for (var j = 0; j < n; j++)
+            {
+                if (j == c || !_trusted[j])
+                {
+                    continue;
+                }
+                var sd = _pairs.Sd(c, j);
+                if (double.IsNaN(sd) || (picked == _k && sd >= _orderSd[at0 + picked - 1]))
+                {
+                    continue;
+                }
+                var at = picked < _k ? picked++ : picked - 1;
+                while (at > 0 && _orderSd[at0 + at - 1] > sd)
+                {
+                    _orderSd[at0 + at] = _orderSd[at0 + at - 1];
+                    _order[at0 + at] = _order[at0 + at - 1];
+                    at--;
+                }
+                _orderSd[at0 + at] = sd;
+                _order[at0 + at] = j;
+            }
+            if (picked < 3)
+            {
+                continue;
+            }
+            var p = slot * (_k + 1);
+            _shadowPositions[p] = raw[c];
+            for (var q = 0; q < picked; q++)
+            {
+                var j = _order[(c * n) + q];
+                _shadowDonors[(slot * _k) + q] = j;
+                _shadowPositions[p + 1 + q] = raw[j];
+            }
+            _shadowMarker[slot] = c;
+            _shadowDonorCount[slot] = picked;
+            _shadowSigma2[slot] = DonorVariance(c, _shadowDonors.AsSpan(slot * _k, picked)) + measurementVariance;
+            _shadowTick[slot] = _tick;
+            return;
+        }
+    }
+
+    /// <summary>Checks the shadows that are 1, 2, 4, ... 256 frames old against this frame's measurements.</summary>
+    private void EvaluateShadows(ReadOnlySpan<Vec3> raw, double measurementVariance)
+    {
+        var changed = false;
+        for (var b = 0; b < Buckets; b++)
+        {
+            var started = _tick - (1L << b);
+            if (started < 0)
+            {
+                break;
+            }
+            var slot = (int)(started % ShadowRing);
+            if (_shadowTick[slot] != started)
+            {
+                continue;
+            }
+            var c = _shadowMarker[slot];
+            if (!_trusted[c])
+            {
+                continue;
+            }
+            var p = slot * (_k + 1);
+            var k = 0;
+            for (var q = 0; q < _shadowDonorCount[slot]; q++)
+            {
+                var j = _shadowDonors[(slot * _k) + q];
+                if (!_trusted[j])
+                {
+                    continue;
+                }
+                _template[k] = _shadowPositions[p + 1 + q];
+                _current[k] = raw[j];
+                _weights[k] = 1.0;
+                k++;
+            }
+            if (k < 3 || !HornSolver.TrySolve(_template.AsSpan(0, k), _current.AsSpan(0, k), _weights.AsSpan(0, k), HornOptions.WithPrior(Quat.Identity), out var fit))
+            {
+                continue;
+            }
+            var error2 = (fit.Pose.Apply(_shadowPositions[p]) - raw[c]).LengthSquared;
+            var sample = Math.Max(0, (error2 / 3) - measurementVariance) / _shadowSigma2[slot];
+            // Winsorised: one glitch in the take (a marker swapped for a frame) must not say every fill is wild.
+            sample = Math.Min(sample, 16 * _ratioMs[b]);
+            var count = _ratioCount[b] < _inverse.Length - 1 ? ++_ratioCount[b] : _inverse.Length - 1;
+            _ratioMs[b] += (sample - _ratioMs[b]) * _inverse[count];
+            var own = (c * Buckets) + b;
+            var ownCount = _markerCount[own] < MarkerMemorySamples ? ++_markerCount[own] : MarkerMemorySamples;
+            _markerMs[own] += (sample - _markerMs[own]) * _inverse[ownCount];
+            changed = true;
+        }
+        if (changed)
+        {
+            UpdateRatios();
+        }
+    }
+
+    private void UpdateRatios()
+    {
+        var running = 0.0;
+        for (var b = 0; b < Buckets; b++)
+        {
+            running = Math.Max(running, Math.Sqrt(_ratioMs[b]));
+            _ratio[b] = running;
+        }
+    }
+}
