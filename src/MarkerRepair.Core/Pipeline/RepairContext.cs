@@ -148,10 +148,12 @@ public sealed class RepairContext
     /// <summary>
     /// The fusion point: offers an estimate of marker <paramref name="marker"/> (metres) with its per-axis
     /// standard deviation (metres) from <paramref name="source"/> (<see cref="SampleProvenance.RigidBody"/> or
-    /// <see cref="SampleProvenance.Skeleton"/>). For a marker without an accepted measurement, the estimate with
-    /// the lowest standard deviation among the filter's prediction and all offers is output (if within
-    /// <see cref="RepairOptions.MaxSdMetres"/>), with the winner's provenance. Accepted measurements are never
-    /// replaced by offers. Returns true when this offer is now the best stage offer.
+    /// <see cref="SampleProvenance.Skeleton"/>). The offers of a frame are combined by inverse variance (the
+    /// combination's standard deviation never below the better one's divided by sqrt 2: their errors are correlated),
+    /// and the provenance is the source that carries the most weight. For a marker without an accepted measurement the
+    /// session then combines that with the filter's prediction the same way, or takes whichever is the more certain
+    /// (see <see cref="RepairSession"/>), within <see cref="RepairOptions.MaxSdMetres"/>. Accepted measurements are
+    /// never replaced by offers. Returns true when this offer now carries the most weight.
     /// </summary>
     public bool OfferEstimate(int marker, Vec3 positionMetres, double sdMetres, SampleProvenance source)
     {
@@ -163,9 +165,21 @@ public sealed class RepairContext
         {
             return false;
         }
-        if (!(sdMetres < OfferSd[marker]) && !float.IsNaN(OfferSd[marker]))
+        if (!float.IsNaN(OfferSd[marker]))
         {
-            return false;
+            // A second opinion: the inverse-variance combination of the two.
+            var previous = (double)OfferSd[marker];
+            var w1 = 1.0 / Math.Max(previous * previous, 1e-12);
+            var w2 = 1.0 / Math.Max(sdMetres * sdMetres, 1e-12);
+            OfferPosition[marker] = ((OfferPosition[marker] * w1) + (positionMetres * w2)) * (1.0 / (w1 + w2));
+            OfferSd[marker] = (float)CombinedSd(w1, w2, Math.Min(previous, sdMetres));
+            if (w2 <= w1)
+            {
+                return false;
+            }
+            OfferSource[marker] = source;
+            OfferFromFullFit[marker] = false;
+            return true;
         }
         OfferPosition[marker] = positionMetres;
         OfferSd[marker] = (float)sdMetres;
@@ -173,6 +187,18 @@ public sealed class RepairContext
         OfferFromFullFit[marker] = false;
         return true;
     }
+
+    /// <summary>
+    /// The standard deviation of the inverse-variance combination of two estimates with weights <paramref name="w1"/>
+    /// and <paramref name="w2"/> (1 / variance): 1 / sqrt(w1 + w2), but never below the better one's
+    /// (<paramref name="best"/>) divided by sqrt 2. The stages' estimates share markers and models, so their errors are
+    /// correlated: two of them are never counted as more than two independent estimates of equal certainty.
+    /// </summary>
+    internal static double CombinedSd(double w1, double w2, double best) =>
+        Math.Max(Math.Sqrt(1.0 / (w1 + w2)), best * CorrelatedCombinationFloor);
+
+    /// <summary>1 / sqrt 2: see <see cref="CombinedSd"/>.</summary>
+    internal const double CorrelatedCombinationFloor = 0.7071067811865476;
 
     /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
     /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation

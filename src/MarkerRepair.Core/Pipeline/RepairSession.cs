@@ -24,7 +24,8 @@ namespace MarkerRepair.Core.Pipeline;
 /// markers, unavailable past <see cref="RepairOptions.MaxGapFrames"/> or <see cref="RepairOptions.MaxSdMetres"/>;</item>
 /// <item>rigid-body and skeleton stages (<see cref="FrameStagePoint.RigidBody"/>, <see cref="FrameStagePoint.Skeleton"/>),
 /// which may offer estimates and reject mis-tracks;</item>
-/// <item>emit: fusion (lowest standard deviation wins), the filter's update with the final accepted
+/// <item>emit: fusion (the stages' offers and the filter's prediction combined by inverse variance, or the more
+/// certain one where the filter only echoes the stages), the filter's update with the final accepted
 /// measurement and piecewise velocity, equations (6) to (8), provenance, standard deviation and events.</item>
 /// </list>
 /// </para>
@@ -843,6 +844,16 @@ public sealed class RepairSession
         if (useOffer)
         {
             var pos = ctx.OfferPosition[i];
+            if (double.IsFinite(bestSd) && st == MeasurementStatus.Missing && _tick - _lastMeasuredTick[i] <= GapErrorCalibration.CycleFrames)
+            {
+                // A gap the filter still judges on its own, no older than its gap calibration reaches (beyond that its
+                // SD has not been checked against real extrapolation errors): its extrapolation and the stages'
+                // estimate, combined.
+                var wp = 1.0 / Math.Max(bestSd * bestSd, 1e-12);
+                var wo = 1.0 / Math.Max((double)offerSd * offerSd, 1e-12);
+                pos = ((ctx.PredictedPosition[i] * wp) + (pos * wo)) * (1.0 / (wp + wo));
+                offerSd = (float)RepairContext.CombinedSd(wp, wo, offerSd);
+            }
             frame.Positions[i] = pos;
             frame.Provenance[i] = ctx.OfferSource[i];
             frame.SdMetres[i] = offerSd;
@@ -881,7 +892,7 @@ public sealed class RepairSession
             var wo = 1.0 / Math.Max((double)offerSd * offerSd, 1e-12);
             frame.Positions[i] = (ctx.PredictedPosition[i] * wp + ctx.OfferPosition[i] * wo) * (1.0 / (wp + wo));
             frame.Provenance[i] = SampleProvenance.Corrected;
-            frame.SdMetres[i] = (float)Math.Sqrt(1.0 / (wp + wo));
+            frame.SdMetres[i] = (float)RepairContext.CombinedSd(wp, wo, Math.Min(bestSd, offerSd));
             return;
         }
         if (_predictionValid[i])

@@ -10,7 +10,9 @@ namespace MarkerRepair.Core.Rigid;
 /// has been seen to vary: for the <see cref="Constraints"/> best-ranked donors of a <see cref="DonorFillStage"/> that
 /// are measured now, a candidate (the filter's extrapolation, the best stage offer) whose distance to a donor lies
 /// outside the shortest and longest distance the pair has shown since the start, widened by
-/// <see cref="ToleranceFloorMetres"/>, is at least that excess away from the truth. The RMS of those excesses is added (in quadrature, per axis) to the candidate's standard deviation,
+/// <see cref="ToleranceFloorMetres"/> and <see cref="ToleranceSds"/> of the pair's recent standard deviation, is at
+/// least that excess away from the truth. (The widening keeps a marker that merely moves independently of this one,
+/// whose range of distances is still being explored, from counting as a constraint.) The RMS of those excesses is added (in quadrature, per axis) to the candidate's standard deviation,
 /// so that the fusion prefers the estimate the body allows: a constant-velocity extrapolation of a hand at 10 m/s
 /// flies off its forearm in a tenth of a second, while the elbow it hangs from is still measured. Allocation-free;
 /// not thread-safe.
@@ -22,6 +24,9 @@ public sealed class DistanceGuardStage : IFrameStage
 
     /// <summary>Widening of a pair's range of distances seen (both ends), metres.</summary>
     public const double ToleranceFloorMetres = 0.01;
+
+    /// <summary>Widening of a pair's range of distances seen (both ends), in the pair's recent standard deviations.</summary>
+    public const double ToleranceSds = 3.0;
 
     private readonly DonorFillStage _donors;
 
@@ -93,13 +98,14 @@ public sealed class DistanceGuardStage : IFrameStage
             {
                 continue;
             }
-            if (!pairs.TryRange(i, j, out var min, out var max))
+            var sd = pairs.Sd(i, j);
+            if (double.IsNaN(sd) || !pairs.TryRange(i, j, out var min, out var max))
             {
                 continue;
             }
             used++;
             var d = (candidate - raw[j]).Length;
-            var off = Math.Max(d - max, min - d) - ToleranceFloorMetres;
+            var off = Math.Max(d - max, min - d) - ToleranceFloorMetres - (ToleranceSds * sd);
             if (off > 0)
             {
                 sum += off * off;

@@ -226,14 +226,25 @@ public sealed class RepairSessionTests
     }
 
     [Fact]
-    public void Process_RigidStageOffer_WinsTheFusionForAHiddenMarker()
+    public void Process_RigidStageOffer_IsCombinedWithTheFilterAtTheGapStart_ThenCarriesTheGap()
     {
         var take = SyntheticMotion.WithNoise(SyntheticMotion.Truth(3, 400, 100, 1), 0.0005, 2);
         var truth = SyntheticMotion.Truth(3, 400, 100, 1);
         Corruption.Gap(take, 0, 200, 100);
         var stage = new OracleStage(truth, 0, 0.001);
         var result = TakeRepairer.Repair(take, RepairOptions.Default, null, _ => [stage]);
-        for (var f = 200; f < 300; f++)
+        var filterOnly = TakeRepairer.Repair(take, RepairOptions.Default);
+        // The gap's first frame: the filter still judges on its own, so its one-step prediction and the offer are
+        // combined by inverse variance (the result lies between them, no less certain than the offer / sqrt 2).
+        var combined = result.Output.Get(200, 0);
+        var prediction = filterOnly.Output.Get(200, 0);
+        var offer = truth.Get(200, 0);
+        Assert.Equal(SampleProvenance.RigidBody, result.Output.Provenance![200 * 3]);
+        Assert.True(Vec3.Distance(combined, prediction) + Vec3.Distance(combined, offer) <= Vec3.Distance(prediction, offer) + 1e-9);
+        Assert.True(Vec3.Distance(combined, offer) < Vec3.Distance(prediction, offer));
+        Assert.InRange(result.Output.Residuals![200 * 3], 0.001f * 0.7071f, 0.001f);
+        // From then on the filter is fed the estimates and only echoes them: the offer alone carries the gap.
+        for (var f = 201; f < 300; f++)
         {
             Assert.Equal(SampleProvenance.RigidBody, result.Output.Provenance![f * 3]);
             Assert.Equal(truth.Get(f, 0), result.Output.Get(f, 0));
