@@ -20,9 +20,9 @@ public sealed record DonorFillOptions
     /// <summary>How often each pair distance is sampled, Hz (the pairs are updated in stripes). Default 30 Hz.</summary>
     public double PairSampleRateHz { get; init; } = 30.0;
 
-    /// <summary>A shadow fill (of a marker that is measured, to calibrate the uncertainty of real fills) is started
-    /// every this many frames. Default 2.</summary>
-    public int ShadowEveryFrames { get; init; } = 2;
+    /// <summary>Shadow fills (of markers that are measured, to calibrate the uncertainty of real fills) started per
+    /// second (one every so many frames, at least every other frame). Default 30 Hz.</summary>
+    public double ShadowRateHz { get; init; } = 30.0;
 
     /// <summary>Samples each gap-age bucket of the calibration remembers (exponentially weighted). Default 64.</summary>
     public int CalibrationMemorySamples { get; init; } = 64;
@@ -42,7 +42,10 @@ public sealed record DonorFillOptions
         {
             throw new ArgumentOutOfRangeException(nameof(PairSampleRateHz), PairSampleRateHz, "must be positive");
         }
-        ArgumentOutOfRangeException.ThrowIfLessThan(ShadowEveryFrames, 1);
+        if (!(ShadowRateHz > 0) || !double.IsFinite(ShadowRateHz))
+        {
+            throw new ArgumentOutOfRangeException(nameof(ShadowRateHz), ShadowRateHz, "must be positive");
+        }
         ArgumentOutOfRangeException.ThrowIfLessThan(CalibrationMemorySamples, 1);
     }
 }

@@ -16,7 +16,7 @@ namespace MarkerRepair.Core.Rigid;
 /// donor markers), made causal and automatic, and it works for the markers a segmentation leaves alone (skin
 /// markers on the trunk or at a joint) and for groups that are rigid only for a while.
 /// <para>The standard deviation it offers is calibrated online, not assumed: shadow fills of measured markers
-/// (one started every <see cref="DonorFillOptions.ShadowEveryFrames"/> frames, the markers taking turns) are
+/// (<see cref="DonorFillOptions.ShadowRateHz"/> started per second, the markers taking turns) are
 /// checked against the measurement 1, 2, 4, ... 256 frames later, and the mean square error per axis, divided by
 /// the donors' distance variance plus the measurement variance, is kept per gap age, pooled over the markers and
 /// per marker (blended with the pool until the marker has samples of its own); a fill's standard deviation is that
@@ -70,6 +70,7 @@ public sealed class DonorFillStage : IFrameStage
     private readonly double[] _markerMs;
     private readonly int[] _markerCount;
     private readonly double[] _inverse;
+    private readonly int _shadowEvery;
     private long _tick;
     private int _shadowCursor;
 
@@ -88,6 +89,7 @@ public sealed class DonorFillStage : IFrameStage
         _options.Validate();
         _n = markerCount;
         _k = _options.Donors;
+        _shadowEvery = (int)Math.Clamp(Math.Round(frameRateHz / _options.ShadowRateHz), 2, int.MaxValue / 2);
         _pairs = new PairDistanceStats(markerCount, frameRateHz, _options.WindowSeconds, _options.PairSampleRateHz);
         _trusted = new bool[_n];
         _ring = new Vec3[RingFrames * _n];
@@ -220,7 +222,7 @@ public sealed class DonorFillStage : IFrameStage
                 Fill(i, raw, context, measurementVariance);
             }
         }
-        if (_tick % _options.ShadowEveryFrames == 0)
+        if (_tick % _shadowEvery == 0)
         {
             StartShadow(raw, measurementVariance);
         }

@@ -16,7 +16,6 @@ internal sealed class PairDistanceStats
     private readonly double[] _mean;
     private readonly double[] _meanSquare;
     private readonly int[] _count;
-    private readonly double[] _sd;
     private readonly double[] _min;
     private readonly double[] _max;
     private readonly int[] _rowStart;
@@ -39,7 +38,6 @@ internal sealed class PairDistanceStats
         _mean = new double[pairs];
         _meanSquare = new double[pairs];
         _count = new int[pairs];
-        _sd = new double[pairs];
         _min = new double[pairs];
         _max = new double[pairs];
         _rowStart = new int[markers];
@@ -58,7 +56,6 @@ internal sealed class PairDistanceStats
         _memory = Math.Max(1, (int)Math.Round(windowSeconds * frameRateHz / _stripes));
         MinSamples = Math.Max(3, _memory / 4);
         _inverse = Filtering.InverseCounts.Table(_memory);
-        Array.Fill(_sd, double.NaN);
         Array.Fill(_min, double.PositiveInfinity);
         Array.Fill(_max, double.NegativeInfinity);
     }
@@ -84,8 +81,6 @@ internal sealed class PairDistanceStats
             var k = _inverse[c];
             _mean[p] += (d - _mean[p]) * k;
             _meanSquare[p] += (d * d - _meanSquare[p]) * k;
-            var m = _mean[p];
-            _sd[p] = c < MinSamples ? double.NaN : Math.Sqrt(Math.Max(0, _meanSquare[p] - (m * m)));
             if (d < _min[p])
             {
                 _min[p] = d;
@@ -107,7 +102,13 @@ internal sealed class PairDistanceStats
         {
             return double.NaN;
         }
-        return _sd[Index(i, j)];
+        var p = Index(i, j);
+        if (_count[p] < MinSamples)
+        {
+            return double.NaN;
+        }
+        var m = _mean[p];
+        return Math.Sqrt(Math.Max(0, _meanSquare[p] - (m * m)));
     }
 
     /// <summary>Mean distance of the pair, metres; NaN with fewer than <see cref="MinSamples"/> samples.</summary>
@@ -145,7 +146,6 @@ internal sealed class PairDistanceStats
     {
         Array.Fill(_min, double.PositiveInfinity);
         Array.Fill(_max, double.NegativeInfinity);
-        Array.Fill(_sd, double.NaN);
         Array.Clear(_mean);
         Array.Clear(_meanSquare);
         Array.Clear(_count);

@@ -258,7 +258,7 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
     public void Fill_OffersMovedSnapshot_WithTheSdOfItsFormula()
     {
         var scene = new Scene(500, 0.0, 5);
-        var options = DonorFillOptions.Default with { ShadowEveryFrames = 1_000_000 };
+        var options = DonorFillOptions.Default with { ShadowRateHz = 1e-6 };
         var donors = new DonorFillStage(Scene.Markers, Rate, options);
         var context = new RepairContext(Scene.Names(), RepairOptions.Default, Rate, 64);
         var frame = new MarkerFrame(Scene.Markers, 0);
