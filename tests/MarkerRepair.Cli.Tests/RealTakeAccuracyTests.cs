@@ -1,0 +1,96 @@
+using System.Globalization;
+using System.Text.Json;
+using MarkerRepair.Tests;
+
+namespace MarkerRepair.Cli.Tests;
+
+/// <summary>
+/// Accuracy through the command-line contract (<c>evaluate --json</c>), on the shared real tennis serve and on the
+/// shipped synthetic take, realtime mode with the body model learned online: the properties the README's tables
+/// claim, with margins, on a gap list other than the README's (so other trials) to keep them from being tuned to
+/// one set of trials.
+/// </summary>
+public sealed class RealTakeAccuracyTests
+{
+    private static readonly Lazy<Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)>> Tennis = new(() =>
+        Evaluate(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"), "6,25,50"));
+
+    private static readonly Lazy<Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)>> Synthetic = new(() =>
+        Evaluate(Path.Combine(SharedData.RepoRoot(), "samples", "takes", "walk-120hz.truth.c3d"), "30,240"));
+
+    [Theory]
+    [InlineData("single")]
+    [InlineData("segment")]
+    [InlineData("multi")]
+    public void TennisServe_Realtime_BeatsHoldLastAndConstantVelocity_AtEveryGap(string scenario)
+    {
+        foreach (var gap in new[] { 6, 25, 50 })
+        {
+            var realtime = Tennis.Value[(scenario, gap, "realtime")];
+            Assert.True(realtime.Rmse < Tennis.Value[(scenario, gap, "const-velocity")].Rmse, Describe(Tennis.Value, scenario, gap));
+            Assert.True(realtime.Rmse < Tennis.Value[(scenario, gap, "hold-last")].Rmse, Describe(Tennis.Value, scenario, gap));
+            Assert.True(realtime.Unfilled < 0.02, Describe(Tennis.Value, scenario, gap));
+        }
+    }
+
+    [Fact]
+    public void TennisServe_Realtime_SingleMarkersAndThirtyPercent_BeatLinearInterpolation_FromAQuarterSecond()
+    {
+        foreach (var scenario in new[] { "single", "multi" })
+        {
+            foreach (var gap in new[] { 25, 50 })
+            {
+                Assert.True(Tennis.Value[(scenario, gap, "realtime")].Rmse < Tennis.Value[(scenario, gap, "linear")].Rmse, Describe(Tennis.Value, scenario, gap));
+            }
+        }
+        // The donor fills: a hidden skin marker of the serve is carried by the markers that move with it.
+        Assert.True(Tennis.Value[("single", 50, "realtime")].Rmse < 80, Describe(Tennis.Value, "single", 50));
+    }
+
+    [Fact]
+    public void TennisServe_Realtime_CorrectsSpikes_AndHalfUndoesSwaps()
+    {
+        Assert.True(Tennis.Value[("spike", 0, "realtime")].Rmse < 0.4 * Tennis.Value[("spike", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "spike", 0));
+        Assert.True(Tennis.Value[("swap", 0, "realtime")].Rmse < 0.6 * Tennis.Value[("swap", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "swap", 0));
+    }
+
+    [Fact]
+    public void SyntheticWalk_Realtime_BridgesTwoSecondGaps_SpikesAndSwaps()
+    {
+        var s = Synthetic.Value;
+        Assert.True(s[("single", 240, "realtime")].Rmse < 15, Describe(s, "single", 240));
+        Assert.True(s[("multi", 240, "realtime")].Rmse < 40, Describe(s, "multi", 240));
+        Assert.True(s[("segment", 240, "realtime")].Rmse < 0.25 * s[("segment", 240, "linear")].Rmse, Describe(s, "segment", 240));
+        foreach (var scenario in new[] { "single", "segment", "multi" })
+        {
+            foreach (var gap in new[] { 30, 240 })
+            {
+                Assert.True(s[(scenario, gap, "realtime")].Rmse < 0.5 * s[(scenario, gap, "linear")].Rmse, Describe(s, scenario, gap));
+                Assert.Equal(0, s[(scenario, gap, "realtime")].Unfilled);
+            }
+        }
+        Assert.True(s[("spike", 0, "realtime")].Rmse < 10, Describe(s, "spike", 0));
+        Assert.True(s[("swap", 0, "realtime")].Rmse < 10, Describe(s, "swap", 0));
+        Assert.Equal(0, s[("changed", -1, "realtime")].Rmse);
+    }
+
+    private static Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> Evaluate(string take, string gaps)
+    {
+        var (exit, output, error) = CliRunner.Run("evaluate", take, "--gaps", gaps, "--mode", "realtime", "--json");
+        Assert.True(exit == 0, error);
+        using var doc = JsonDocument.Parse(output);
+        var rows = new Dictionary<(string, int, string), (double, double)>();
+        foreach (var row in doc.RootElement.GetProperty("rows").EnumerateArray())
+        {
+            var key = (row.GetProperty("scenario").GetString()!, row.GetProperty("gapFrames").GetInt32(), row.GetProperty("method").GetString()!);
+            rows[key] = (row.GetProperty("rmseMm").GetDouble(), row.GetProperty("unfilledFraction").GetDouble());
+        }
+        // The row key ("changed", -1, method) carries the clean samples the repair changed by more than 1 mm.
+        rows[("changed", -1, "realtime")] = (doc.RootElement.GetProperty("changedCleanSamples").GetInt64(), 0);
+        return rows;
+    }
+
+    private static string Describe(Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> rows, string scenario, int gap) =>
+        string.Join("; ", rows.Where(r => r.Key.Scenario == scenario && r.Key.Gap == gap)
+            .Select(r => string.Create(CultureInfo.InvariantCulture, $"{r.Key.Method} {r.Value.Rmse:F1} mm ({r.Value.Unfilled:P1} unfilled)")));
+}
