@@ -28,7 +28,6 @@ public sealed class SkeletonStage : IFrameStage
     private readonly Vec3[] _placement;
     private readonly double[] _placementMs;
     private readonly int[] _placementCount;
-    private double _pooledPlacementSd = double.NaN;
     private int _placementCursor;
 
     /// <summary>Creates the stage; <paramref name="rigid"/> must run in the same session (it runs first).</summary>
@@ -108,13 +107,10 @@ public sealed class SkeletonStage : IFrameStage
             var placedSd = PlacementSdMetres(i);
             if (double.IsNaN(placedSd))
             {
-                // Its own placement never seen yet (a model just learned, or its neighbours never all tracked):
-                // the placement error seen over the whole body, or no offer before any was seen.
-                placedSd = _pooledPlacementSd;
-                if (double.IsNaN(placedSd))
-                {
-                    continue;
-                }
+                // Its own placement never seen yet (a model just learned, or its neighbours never all tracked at
+                // once): no offer. The body's figure says nothing of it: on the wheelchair sprint a marker off the
+                // body, hung from it by the online model, was placed more than a metre away with the body's 15 mm.
+                continue;
             }
             if (placedSd + drift > sd)
             {
@@ -164,17 +160,6 @@ public sealed class SkeletonStage : IFrameStage
             }
             break;
         }
-        double sum = 0;
-        var markers = 0;
-        for (var i = 0; i < _placementMs.Length; i++)
-        {
-            if (_placementCount[i] > 0)
-            {
-                sum += _placementMs[i];
-                markers++;
-            }
-        }
-        _pooledPlacementSd = markers == 0 ? double.NaN : Math.Sqrt(sum / markers / 3);
     }
 
     /// <inheritdoc />
@@ -184,7 +169,6 @@ public sealed class SkeletonStage : IFrameStage
         Array.Fill(_jointCentres, Vec3.Missing);
         Array.Clear(_placementMs);
         Array.Clear(_placementCount);
-        _pooledPlacementSd = double.NaN;
         _placementCursor = 0;
     }
 }
