@@ -71,7 +71,6 @@ internal sealed class RigidBodySolver
     private readonly Vec3[] _fitTemplate;
     private readonly Vec3[] _fitMeasured;
     private readonly double[] _fitWeight;
-    private readonly double[] _savedWeight;
     private readonly int[] _fitModelIndex;
 
     /// <summary>Creates a solver for <paramref name="model"/> on a frame layout with the given marker labels
@@ -174,7 +173,6 @@ internal sealed class RigidBodySolver
         _fitTemplate = new Vec3[scratch];
         _fitMeasured = new Vec3[scratch];
         _fitWeight = new double[scratch];
-        _savedWeight = new double[scratch];
         _fitModelIndex = new int[scratch];
         _predicted = new Vec3[_layoutCount];
         _deviation = new double[_layoutCount];
@@ -414,8 +412,6 @@ internal sealed class RigidBodySolver
             return false;
         }
 
-        Array.Copy(_fitWeight, _savedWeight, n);
-
         // Mis-tracks: leave one out while a measured marker is outside its allowance. Candidates that
         // leave every other marker within its allowance win; among them the one with the smallest
         // residual plus the rotation jump from the prior (two-point fits always fit, the prior tells).
@@ -472,12 +468,6 @@ internal sealed class RigidBodySolver
             }
         }
         var kept = measuredCount - removed;
-        if (2 * kept < measuredCount && measuredCount <= ConsensusSearchMarkers)
-        {
-            // The greedy removal can drop a good marker first and end on a minority: before giving up, the three
-            // measured markers the most others agree with (all triples of a small segment).
-            kept = SearchConsensus(n, measuredCount, template, points, w8, hornOptions, ref fit);
-        }
         // Consensus: a template that only a minority of the segment's measured markers still fit is wrong for this
         // pose (a segment learned from too little motion, bending now), not most of its markers mis-tracked; a fit
         // of the few that happen to agree would place the rest anywhere, with the small residual of those few.
@@ -728,103 +718,6 @@ internal sealed class RigidBodySolver
     {
         var r = a.Conjugate() * b;
         return 2 * Math.Atan2(Math.Sqrt(r.X * r.X + r.Y * r.Y + r.Z * r.Z), Math.Abs(r.W));
-    }
-
-    /// <summary>Segments with at most this many measured markers get the exhaustive consensus search (56 triples for 8).</summary>
-    internal const int ConsensusSearchMarkers = 8;
-
-    /// <summary>
-    /// Fits every triple of the <paramref name="measuredCount"/> measured entries (with the other entries of the
-    /// assembled fit, joints and predictions, as they were), counts the measured markers within their allowance of
-    /// each fit, and keeps the triple most agree with (the smaller residual on a tie). With a majority, refits on all
-    /// of them, flags the rest as mis-tracked and returns how many were kept; otherwise leaves the weights and the fit
-    /// as the greedy removal left them and returns its count.
-    /// </summary>
-    private int SearchConsensus(int n, int measuredCount, ReadOnlySpan<Vec3> template, ReadOnlySpan<Vec3> points, Span<double> w8, in HornOptions hornOptions, ref HornFit fit)
-    {
-        var greedyKept = 0;
-        for (var e = 0; e < measuredCount; e++)
-        {
-            greedyKept += _fitWeight[e] > 0 ? 1 : 0;
-        }
-        var bestInliers = greedyKept;
-        var bestA = -1;
-        var bestB = -1;
-        var bestC = -1;
-        var bestRms = double.PositiveInfinity;
-        for (var a = 0; a < measuredCount; a++)
-        {
-            for (var b = a + 1; b < measuredCount; b++)
-            {
-                for (var c = b + 1; c < measuredCount; c++)
-                {
-                    for (var e = 0; e < n; e++)
-                    {
-                        _fitWeight[e] = e >= measuredCount || e == a || e == b || e == c ? _savedWeight[e] : 0;
-                    }
-                    if (!HornSolver.TrySolve(template, points, w8, hornOptions, out var trial) || trial.UsedPrior)
-                    {
-                        continue;
-                    }
-                    var inliers = 0;
-                    for (var e = 0; e < measuredCount; e++)
-                    {
-                        if (_savedWeight[e] > 0 && Excess(trial.Pose, e) <= 0)
-                        {
-                            inliers++;
-                        }
-                    }
-                    if (inliers > bestInliers || (inliers == bestInliers && bestA >= 0 && trial.RmsResidualMetres < bestRms))
-                    {
-                        bestInliers = inliers;
-                        bestRms = trial.RmsResidualMetres;
-                        (bestA, bestB, bestC) = (a, b, c);
-                    }
-                }
-            }
-        }
-        if (bestA < 0 || 2 * bestInliers < measuredCount)
-        {
-            // No better consensus: the greedy result stands (the caller then drops the fit).
-            RestoreGreedy(measuredCount, n);
-            return greedyKept;
-        }
-        for (var e = 0; e < n; e++)
-        {
-            _fitWeight[e] = e >= measuredCount || e == bestA || e == bestB || e == bestC ? _savedWeight[e] : 0;
-        }
-        HornSolver.TrySolve(template, points, w8, hornOptions, out var seed);
-        var kept = 0;
-        for (var e = 0; e < measuredCount; e++)
-        {
-            var inlier = _savedWeight[e] > 0 && Excess(seed.Pose, e) <= 0;
-            _fitWeight[e] = inlier ? _savedWeight[e] : 0;
-            _misTracked[_slot[_fitModelIndex[e]]] = _savedWeight[e] > 0 && !inlier;
-            kept += inlier ? 1 : 0;
-        }
-        if (!HornSolver.TrySolve(template, points, w8, hornOptions, out var refit))
-        {
-            refit = seed;
-        }
-        fit = refit;
-        return kept;
-    }
-
-    /// <summary>The greedy removal's weights back (the markers it flagged keep weight 0).</summary>
-    private void RestoreGreedy(int measuredCount, int n)
-    {
-        for (var e = 0; e < n; e++)
-        {
-            _fitWeight[e] = e < measuredCount && _misTracked[_slot[_fitModelIndex[e]]] ? 0 : _savedWeight[e];
-        }
-    }
-
-    /// <summary>How far measured entry <paramref name="e"/> lies beyond its allowance under <paramref name="pose"/> (negative: within).</summary>
-    private double Excess(RigidTransform pose, int e)
-    {
-        var k = _fitModelIndex[e];
-        var allowance = _options.MisTrackSpreads * _spread[k] + _options.MisTrackFloorMetres;
-        return (pose.Apply(_fitTemplate[e]) - _fitMeasured[e]).Length - allowance;
     }
 
     private void ClearFlags(int measuredCount)
