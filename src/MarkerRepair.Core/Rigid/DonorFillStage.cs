@@ -280,25 +280,35 @@ public sealed class DonorFillStage : IFrameStage
                 continue;
             }
             var sd = _pairs.Sd(i, j);
-            if (double.IsNaN(sd))
+            if (!double.IsNaN(sd))
             {
-                continue;
+                count = InsertRanked(baseIndex, count, n, j, sd);
             }
-            // Insertion into the sorted ranking (ascending spread).
-            var at = count;
-            while (at > 0 && _orderSd[baseIndex + at - 1] > sd)
-            {
-                _orderSd[baseIndex + at] = _orderSd[baseIndex + at - 1];
-                _order[baseIndex + at] = _order[baseIndex + at - 1];
-                at--;
-            }
-            _orderSd[baseIndex + at] = sd;
-            _order[baseIndex + at] = j;
-            count++;
         }
         _orderCount[i] = count;
         _lastRotation[i] = Quat.Identity;
         _refValid[i] = count >= 3 && _ref[baseIndex + i].IsValid;
+    }
+
+    /// <summary>Inserts donor <paramref name="j"/> with spread <paramref name="sd"/> into the ranking of
+    /// <paramref name="count"/> entries at <paramref name="at0"/> (ascending spread), keeping at most
+    /// <paramref name="capacity"/> (a donor no better than the last of a full ranking is dropped). Returns the new count.</summary>
+    private int InsertRanked(int at0, int count, int capacity, int j, double sd)
+    {
+        if (count == capacity && sd >= _orderSd[at0 + count - 1])
+        {
+            return count;
+        }
+        var at = count < capacity ? count++ : count - 1;
+        while (at > 0 && _orderSd[at0 + at - 1] > sd)
+        {
+            _orderSd[at0 + at] = _orderSd[at0 + at - 1];
+            _order[at0 + at] = _order[at0 + at - 1];
+            at--;
+        }
+        _orderSd[at0 + at] = sd;
+        _order[at0 + at] = j;
+        return count;
     }
 
     /// <summary>The donors' spread: the mean variance of their distances to marker <paramref name="i"/>, metres squared.</summary>
@@ -374,19 +384,10 @@ public sealed class DonorFillStage : IFrameStage
                     continue;
                 }
                 var sd = _pairs.Sd(c, j);
-                if (double.IsNaN(sd) || (picked == _k && sd >= _orderSd[at0 + picked - 1]))
+                if (!double.IsNaN(sd))
                 {
-                    continue;
+                    picked = InsertRanked(at0, picked, _k, j, sd);
                 }
-                var at = picked < _k ? picked++ : picked - 1;
-                while (at > 0 && _orderSd[at0 + at - 1] > sd)
-                {
-                    _orderSd[at0 + at] = _orderSd[at0 + at - 1];
-                    _order[at0 + at] = _order[at0 + at - 1];
-                    at--;
-                }
-                _orderSd[at0 + at] = sd;
-                _order[at0 + at] = j;
             }
             if (picked < 3)
             {
