@@ -67,12 +67,21 @@ public static class RepairStages
         return WithDonorFill(stages, markerNames.Count, frameRateHz);
     }
 
+    /// <summary>Layouts larger than this get no donor fill (its memory grows with the square of the marker count).</summary>
+    public const int MaxDonorFillMarkers = 1024;
+
     /// <summary>The stages with a <see cref="DonorFillStage"/> appended (it runs after the segment fits at
-    /// <see cref="FrameStagePoint.RigidBody"/>; the fusion keeps whichever estimate is the more certain) and its
-    /// <see cref="DistanceGuardStage"/> (after the skeleton: estimates the body's reach rules out lose certainty).</summary>
+    /// <see cref="FrameStagePoint.RigidBody"/>; the fusion combines its estimates with the others' by their certainty) and its
+    /// <see cref="DistanceGuardStage"/> (after the skeleton: estimates the body's reach rules out lose certainty); the
+    /// stages unchanged for a layout of more than <see cref="MaxDonorFillMarkers"/> markers.</summary>
     public static IReadOnlyList<IFrameStage> WithDonorFill(IReadOnlyList<IFrameStage> stages, int markerCount, double frameRateHz, DonorFillOptions? options = null)
     {
         ArgumentNullException.ThrowIfNull(stages);
+        if (markerCount > MaxDonorFillMarkers)
+        {
+            // Its per-marker snapshots and rankings are quadratic in the layout (24 MB at this size).
+            return stages;
+        }
         var list = new List<IFrameStage>(stages.Count + 2);
         list.AddRange(stages);
         var donors = new DonorFillStage(markerCount, frameRateHz, options);

@@ -163,6 +163,14 @@ public sealed class OnlineModelTests
     }
 
     [Fact]
+    public void WithDonorFill_AddsTheFillAndItsGuard_ExceptForAVeryLargeLayout()
+    {
+        IReadOnlyList<IFrameStage> none = [];
+        Assert.Equal(2, RepairStages.WithDonorFill(none, 41, 120).Count);
+        Assert.Same(none, RepairStages.WithDonorFill(none, RepairStages.MaxDonorFillMarkers + 1, 120));
+    }
+
+    [Fact]
     public void Offline_WithStages_IsAtLeastAsGoodAsRealtime()
     {
         var (truth, take) = Walk.Value;
