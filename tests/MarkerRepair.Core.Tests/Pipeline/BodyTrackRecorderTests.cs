@@ -4,6 +4,7 @@ using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Model;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Pipeline;
 
@@ -372,8 +373,18 @@ public sealed class BodyTrackRecorderTests
     {
         var take = CalibratedFigure.Figure.MakeTake(seconds: 1, rateHz: 120, noiseSdMetres: 0.0005, gapFraction: 0, seed: 8);
         var session = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default, RepairStages.ForLayout(take.MarkerNames, take.FrameRateHz, Model));
-        var recorder = new BodyTrackRecorder(take.FrameCount, []);
+        // Recording a frame twice into one recorder would count it twice, so each frame's Record is measured
+        // once into each of three recorders fed the same frames; the least of the three counts per frame.
+        var recorders = new BodyTrackRecorder[3];
+        for (var i = 0; i < recorders.Length; i++)
+        {
+            recorders[i] = new BodyTrackRecorder(take.FrameCount, []);
+        }
         var frame = session.CreateFrame(0);
+        IBodyPoseSource poses = session.BodyPoses!;
+        var at = 0;
+        var next = 0;
+        var record = () => recorders[next++].Record(poses, at);
         long allocated = 0;
         for (var f = 0; f < take.FrameCount; f++)
         {
@@ -383,17 +394,29 @@ public sealed class BodyTrackRecorderTests
                 frame.SetMeasured(m, take.Get(f, m));
             }
             session.Process(frame);
-            var poses = session.BodyPoses!;
-            var before = GC.GetAllocatedBytesForCurrentThread();
-            recorder.Record(poses, f);
-            if (f > 0)
+            poses = session.BodyPoses!;
+            at = f;
+            next = 0;
+            if (f == 0)
             {
-                allocated += GC.GetAllocatedBytesForCurrentThread() - before;
+                // The first frame binds the model (allocates the tracks): not measured, as before.
+                for (var i = 0; i < recorders.Length; i++)
+                {
+                    record();
+                }
             }
+            else
+            {
+                allocated += AllocationProbe.Least(record, warmUps: 0, runs: recorders.Length);
+            }
+            Assert.Equal(recorders.Length, next);
         }
         Assert.Equal(0, allocated);
-        Assert.Equal(Model.Segments.Count, recorder.Records.Count);
-        Assert.All(recorder.Records, r => Assert.True(r.FramesTracked > 100));
+        foreach (var recorder in recorders)
+        {
+            Assert.Equal(Model.Segments.Count, recorder.Records.Count);
+            Assert.All(recorder.Records, r => Assert.True(r.FramesTracked > 100));
+        }
     }
 
     [Fact]

@@ -2,6 +2,7 @@ using MarkerRepair.Core.Frames;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Takes;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Pipeline;
 
@@ -306,29 +307,38 @@ public sealed class RepairSessionTests
             Corruption.Gap(take, m, 600 + 37 * m, 50 + m);
         }
         Corruption.Swap(take, 3, Corruption.Nearest(truth, 3, 1500), 1500, 40);
-        // A first session runs every code path of the take once (gaps, spikes, the swap), so the measured run
-        // sees no one-time costs of the runtime (type loading, tiered JIT), whatever ran before in this process.
-        var warm = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default);
-        var warmFrame = warm.CreateFrame();
-        for (var f = 0; f < take.FrameCount; f++)
+        // The measured body is frames 300 to the end of a session that has already seen frames 0-299. To repeat
+        // it, every probe call takes the next of several sessions, each made and given frames 0-299 beforehand,
+        // outside the measured calls. The warm-up calls (which replace a whole warm-up session) run every code
+        // path of the take (gaps, spikes, the swap), so the measured calls see no one-time costs of the runtime
+        // (type loading, tiered JIT), whatever ran before in this process.
+        var warmUps = 4;
+        var runs = 3;
+        var sessions = new RepairSession[warmUps + runs];
+        var frames = new MarkerFrame[sessions.Length];
+        for (var s = 0; s < sessions.Length; s++)
         {
-            Load(warmFrame, take, f);
-            warm.Process(warmFrame);
+            sessions[s] = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default);
+            frames[s] = sessions[s].CreateFrame();
+            for (var f = 0; f < 300; f++)
+            {
+                Load(frames[s], take, f);
+                sessions[s].Process(frames[s]);
+            }
         }
-        var session = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default);
-        var frame = session.CreateFrame();
-        for (var f = 0; f < 300; f++)
+        var next = 0;
+        var allocated = AllocationProbe.Least(() =>
         {
-            Load(frame, take, f);
-            session.Process(frame);
-        }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var f = 300; f < take.FrameCount; f++)
-        {
-            Load(frame, take, f);
-            session.Process(frame);
-        }
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+            var session = sessions[next];
+            var frame = frames[next];
+            next++;
+            for (var f = 300; f < take.FrameCount; f++)
+            {
+                Load(frame, take, f);
+                session.Process(frame);
+            }
+        }, warmUps, runs);
+        Assert.Equal(sessions.Length, next);
         Assert.Equal(0, allocated);
     }
 

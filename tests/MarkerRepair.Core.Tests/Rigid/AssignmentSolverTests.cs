@@ -1,5 +1,6 @@
 using FsCheck.Xunit;
 using MarkerRepair.Core.Rigid;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Rigid;
 
@@ -57,12 +58,14 @@ public sealed class AssignmentSolverTests
         var solver = new AssignmentSolver(20);
         var assignment = new int[20];
         solver.Solve(cost, 20, 20, assignment);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 100; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            solver.Solve(cost, 20, 20, assignment);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 100; i++)
+            {
+                solver.Solve(cost, 20, 20, assignment);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 
     private static double BruteForce(double[] cost, int rows, int columns, int row, bool[] used)

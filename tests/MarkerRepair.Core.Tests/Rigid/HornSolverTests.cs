@@ -1,6 +1,7 @@
 using FsCheck.Xunit;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Rigid;
+using MarkerRepair.Tests;
 using MathNet.Numerics.LinearAlgebra;
 
 namespace MarkerRepair.Core.Tests.Rigid;
@@ -212,14 +213,15 @@ public sealed class HornSolverTests
             HornSolver.TrySolve(template.AsSpan(0, 2), measured.AsSpan(0, 2), weights.AsSpan(0, 2), options, out var g);
             sink += f.RmsResidualMetres + g.RmsResidualMetres;
         }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 10_000; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            HornSolver.TrySolve(template, measured, weights, out var f);
-            HornSolver.TrySolve(template.AsSpan(0, 2), measured.AsSpan(0, 2), weights.AsSpan(0, 2), options, out var g);
-            sink += f.RmsResidualMetres + g.RmsResidualMetres;
-        }
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+            for (var i = 0; i < 10_000; i++)
+            {
+                HornSolver.TrySolve(template, measured, weights, out var f);
+                HornSolver.TrySolve(template.AsSpan(0, 2), measured.AsSpan(0, 2), weights.AsSpan(0, 2), options, out var g);
+                sink += f.RmsResidualMetres + g.RmsResidualMetres;
+            }
+        });
         Assert.Equal(0, allocated);
         Assert.True(sink > 0);
     }

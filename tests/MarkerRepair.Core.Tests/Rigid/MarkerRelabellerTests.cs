@@ -1,5 +1,6 @@
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Rigid;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Rigid;
 
@@ -71,11 +72,13 @@ public sealed class MarkerRelabellerTests
         }
         var result = new int[16];
         relabeller.Match(predicted, gates, anonymous, result);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 100; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            relabeller.Match(predicted, gates, anonymous, result);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 100; i++)
+            {
+                relabeller.Match(predicted, gates, anonymous, result);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 }

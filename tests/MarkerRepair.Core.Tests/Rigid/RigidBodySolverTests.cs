@@ -2,6 +2,7 @@ using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Model;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Rigid;
 
@@ -137,11 +138,13 @@ public sealed class RigidBodySolverTests
         var predictedWeights = new double[take.MarkerCount];
         Array.Fill(predictedWeights, 0.1);
         solver.Solve(frame, weights, predicted, predictedWeights);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 200; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            solver.Solve(frame, weights, predicted, predictedWeights);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 200; i++)
+            {
+                solver.Solve(frame, weights, predicted, predictedWeights);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 }

@@ -5,6 +5,7 @@ using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Skeleton;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Model;
+using MarkerRepair.Tests;
 using Xunit.Abstractions;
 
 namespace MarkerRepair.Core.Tests.Skeleton;
@@ -13,6 +14,9 @@ namespace MarkerRepair.Core.Tests.Skeleton;
 public sealed class BodyModelStagesTests(ITestOutputHelper output)
 {
     private static readonly Lazy<Take> Clean = new(() => CalibratedFigure.Figure.MakeTake(seconds: 8, rateHz: 120, noiseSdMetres: 0.0005, gapFraction: 0, seed: 21));
+
+    // The allocation test's frames: 400 + 7 x 200 = 1800 of them (15 s).
+    private static readonly Lazy<Take> Long = new(() => CalibratedFigure.Figure.MakeTake(seconds: 15, rateHz: 120, noiseSdMetres: 0.0005, gapFraction: 0, seed: 21));
 
     // The session's default feeds stage estimates back into the filter as measurements, which then makes the
     // filter's prediction look more certain than the stage and win the fusion while it drifts (see the report):
@@ -170,7 +174,7 @@ public sealed class BodyModelStagesTests(ITestOutputHelper output)
     [Fact]
     public void Session_WithAllStages_AllocatesNothingPerFrame()
     {
-        var take = Clean.Value;
+        var take = Long.Value;
         var model = CalibratedFigure.Model;
         var stages = BodyModelStages.Create(model, take.MarkerNames);
         var session = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default, stages);
@@ -202,12 +206,17 @@ public sealed class BodyModelStagesTests(ITestOutputHelper output)
         {
             Run(f);
         }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var f = 400; f < 800; f++)
+        // The session must see increasing frame numbers, so each probe run goes on where the last one stopped:
+        // 200 frames, one whole cycle of the gap pattern (f % 200), so every run does the same work.
+        var next = 400;
+        var allocated = AllocationProbe.Least(() =>
         {
-            Run(f);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var end = next + 200; next < end; next++)
+            {
+                Run(next);
+            }
+        });
+        Assert.Equal(0, allocated);
         var rigid = (RigidBodyStage)stages[1];
         Assert.Equal(13, rigid.SegmentNames.Count);
         Assert.True(rigid.Tracked.ToArray().Count(t => t) >= 12);

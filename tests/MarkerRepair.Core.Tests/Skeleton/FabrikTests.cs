@@ -2,6 +2,7 @@ using FsCheck.Xunit;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Skeleton;
 using MarkerRepair.Core.Tests.Rigid;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Core.Tests.Skeleton;
 
@@ -118,13 +119,15 @@ public sealed class FabrikTests
         var tree = (Vec3[])joints.Clone();
         Fabrik.SolveChain(joints, lengths, new Vec3(0.4, 0.1, 0), 1e-6, 50);
         solver.Solve(tree, parent, treeLengths, targets, 1e-6, 50);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 1000; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            Fabrik.SolveChain(joints, lengths, new Vec3(0.4, 0.1 + i * 1e-4, 0), 1e-6, 50);
-            solver.Solve(tree, parent, treeLengths, targets, 1e-6, 50);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 1000; i++)
+            {
+                Fabrik.SolveChain(joints, lengths, new Vec3(0.4, 0.1 + i * 1e-4, 0), 1e-6, 50);
+                solver.Solve(tree, parent, treeLengths, targets, 1e-6, 50);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 
     private static double[] RandomLengths(Random rng, int bones)

@@ -3,6 +3,7 @@ using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Skeleton;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Model;
+using MarkerRepair.Tests;
 using Xunit.Abstractions;
 
 namespace MarkerRepair.Core.Tests.Skeleton;
@@ -125,18 +126,16 @@ public sealed class SkeletonSolverTests(ITestOutputHelper output)
             rigid.Solve(frames[f], [], [], []);
             skeleton.Solve(predicted);
         }
-        for (var r = 0; r < 50; r++)
+        // The former 50 unmeasured repeats of frame 15 are now the probe's warm-ups (4 x 50).
+        var allocated = AllocationProbe.Least(() =>
         {
-            rigid.Solve(frames[15], [], [], []);
-            skeleton.Solve(predicted);
-        }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var r = 0; r < 50; r++)
-        {
-            rigid.Solve(frames[15], [], [], []);
-            skeleton.Solve(predicted);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var r = 0; r < 50; r++)
+            {
+                rigid.Solve(frames[15], [], [], []);
+                skeleton.Solve(predicted);
+            }
+        });
+        Assert.Equal(0, allocated);
         Assert.True(skeleton.Placed[thigh] && skeleton.Placed[shank]);
     }
 }

@@ -1,4 +1,5 @@
 using MarkerRepair.NatNet.Protocol;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Protocol;
 
@@ -76,18 +77,20 @@ public sealed class AllocationTests
         return f;
     }
 
+    /// <summary>The least bytes 5000 calls of <paramref name="action"/> allocate, over 3 runs after 200 warm-up calls and 4 warm-up runs.</summary>
     private static long Measure(Action action)
     {
         for (var i = 0; i < 200; i++)
         {
             action();
         }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 5000; i++)
+        return AllocationProbe.Least(() =>
         {
-            action();
-        }
-        return GC.GetAllocatedBytesForCurrentThread() - before;
+            for (var i = 0; i < 5000; i++)
+            {
+                action();
+            }
+        });
     }
 
     internal struct CountingHandler : INatNetMessageHandler

@@ -2,6 +2,7 @@ using System.Buffers;
 using System.Buffers.Binary;
 using System.Numerics;
 using MarkerRepair.NatNet.Protocol;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Protocol;
 
@@ -209,9 +210,8 @@ public sealed class MalformedInputTests
         var payload = buffer.AsSpan(4, r.BytesWritten - 4).ToArray();
         BinaryPrimitives.WriteInt32LittleEndian(payload, 1_000_000_000);
 
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        var result = ModelDefinitionsMessage.TryRead(payload, NatNetVersion.V3_0, out _, out _);
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+        var result = default(NatNetReadResult);
+        var allocated = AllocationProbe.Least(() => result = ModelDefinitionsMessage.TryRead(payload, NatNetVersion.V3_0, out _, out _), warmUps: 30);
 
         Assert.Equal(NatNetReadStatus.InvalidCount, result.Status);
         Assert.Equal("ModelDef.Count", result.Field);

@@ -7,6 +7,7 @@ using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.NatNet.Protocol;
 using MarkerRepair.NatNet.Repair;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Repair;
 
@@ -417,12 +418,16 @@ public sealed class BodyRebroadcastTests
         }
         var hidden = new[] { 1 };
         var none = Array.Empty<int>();
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var f = 201; f <= 400; f++)
+        // The processor must see increasing frame numbers, so each probe run goes on where the last one stopped:
+        // 200 frames, four whole cycles of the occlusion pattern (f % 50), so every run does the same work.
+        var next = 201;
+        var allocated = AllocationProbe.Least(() =>
         {
-            p.Process(BodyFrames.FillArm(frame, f, f % 50 < 5 ? hidden : none), defs);
-        }
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+            for (var end = next + 200; next < end; next++)
+            {
+                p.Process(BodyFrames.FillArm(frame, next, next % 50 < 5 ? hidden : none), defs);
+            }
+        });
         Assert.Equal(4, p.BodiesAddedLastFrame); // two rigid bodies and two bones
         Assert.Equal(0, allocated);
     }

@@ -5,6 +5,7 @@ using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.NatNet.Protocol;
 using MarkerRepair.NatNet.Repair;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Repair;
 
@@ -186,14 +187,18 @@ public sealed class NatNetRepairProcessorTests
             Run(f);
             p.Process(frame, defs);
         }
-        long allocated = 0;
-        for (var f = 301; f <= 800; f++)
+        // The processor must see increasing frame numbers, so each probe run goes on where the last one stopped:
+        // 500 frames as before. The frame's filling (Run: clears and refills the frame's own arrays, allocating
+        // nothing once they have grown) is measured too now, not only Process: a probe run is one block of frames.
+        var next = 301;
+        var allocated = AllocationProbe.Least(() =>
         {
-            Run(f);
-            var before = GC.GetAllocatedBytesForCurrentThread();
-            p.Process(frame, defs);
-            allocated += GC.GetAllocatedBytesForCurrentThread() - before;
-        }
+            for (var end = next + 500; next < end; next++)
+            {
+                Run(next);
+                p.Process(frame, defs);
+            }
+        });
         Assert.Equal(0, allocated);
         Assert.True(p.MarkersRepaired > 100, "the measured frames included repairs");
         Assert.Equal(1, p.Layout.SpareUsed);

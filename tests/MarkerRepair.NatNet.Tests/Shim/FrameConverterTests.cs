@@ -64,12 +64,14 @@ public sealed class FrameConverterTests
         Assert.Equal("FakeTree", data.MarkerSets[0].MarkerSetName);
         Assert.Equal(4, data.nMarkers);
         Assert.Equal(0x0B, data.LabeledMarkers[0].parameters);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 100; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            FrameConverter.Fill(i % 2 == 0 ? a : b, data);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 100; i++)
+            {
+                FrameConverter.Fill(i % 2 == 0 ? a : b, data);
+            }
+        });
+        Assert.Equal(0, allocated);
         var copy = FrameConverter.Copy(data);
         Assert.NotSame(data.LabeledMarkers[0], copy.LabeledMarkers[0]);
         Assert.Equal(data.LabeledMarkers[0].ID, copy.LabeledMarkers[0].ID);

@@ -5,6 +5,7 @@ using MarkerRepair.NatNet.Protocol;
 using MarkerRepair.NatNet.Transport;
 using MarkerRepair.NatNet.Transport.Client;
 using MarkerRepair.NatNet.Transport.Server;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Transport;
 
@@ -343,13 +344,17 @@ public sealed class ClientServerLoopbackTests
         {
             server.SendFrame(frame);
         }
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 500; i++)
+        // Frame numbers go on increasing from run to run.
+        var next = 0;
+        var allocated = AllocationProbe.Least(() =>
         {
-            frame.FrameNumber = i;
-            Assert.True(server.SendFrame(frame).IsSuccess);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var end = next + 500; next < end; next++)
+            {
+                frame.FrameNumber = next;
+                Assert.True(server.SendFrame(frame).IsSuccess);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 
     [Fact]
@@ -358,23 +363,23 @@ public sealed class ClientServerLoopbackTests
         using var server = Loopback.Server();
         using var pump = new FramePump(server, rateHz: 500, markers: 50);
         using var client = Loopback.Client(server);
+        // After 100 frames of warm-up, three windows of 300 frames each, read on the receive thread (so not with
+        // AllocationProbe, but the same way): the least of the three must be 0. A stray allocation of the runtime's
+        // (a late rejit on a loaded machine) only adds to one window; a per-frame allocation shows in all three.
+        var marks = new long[4];
         var frames = 0;
-        long atFrame100 = -1;
-        long atFrame400 = -1;
         client.FrameReceived += (FrameOfData f, in NatNetFrameTiming t) =>
         {
-            var n = ++frames;
-            if (n == 100)
+            var n = frames + 1;
+            if (n >= 100 && n <= 1000 && (n - 100) % 300 == 0)
             {
-                atFrame100 = GC.GetAllocatedBytesForCurrentThread();
+                marks[(n - 100) / 300] = GC.GetAllocatedBytesForCurrentThread();
             }
-            else if (n == 400)
-            {
-                atFrame400 = GC.GetAllocatedBytesForCurrentThread();
-            }
+            Volatile.Write(ref frames, n); // publishes the mark too
         };
         client.Start();
-        Wait.For(() => Volatile.Read(ref frames) >= 400, TimeSpan.FromSeconds(6), "400 frames");
-        Assert.Equal(0, atFrame400 - atFrame100);
+        Wait.For(() => Volatile.Read(ref frames) >= 1000, TimeSpan.FromSeconds(15), "1000 frames");
+        var least = Math.Min(marks[1] - marks[0], Math.Min(marks[2] - marks[1], marks[3] - marks[2]));
+        Assert.Equal(0, least);
     }
 }

@@ -1,5 +1,6 @@
 using FsCheck.Xunit;
 using MarkerRepair.NatNet.Transport.Relay;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Transport;
 
@@ -47,11 +48,13 @@ public sealed class LatencyHistogramTests
     {
         var h = new LatencyHistogram(1_000_000_000);
         h.Record(1);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 100_000; i++)
+        var allocated = AllocationProbe.Least(() =>
         {
-            h.Record(i * 37L);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 100_000; i++)
+            {
+                h.Record(i * 37L);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 }

@@ -1,5 +1,6 @@
 using System.Buffers.Binary;
 using MarkerRepair.NatNet.Transport.Recording;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Transport;
 
@@ -143,12 +144,15 @@ public sealed class RawRecordingTests
     {
         using var writer = new RawRecordingWriter(Stream.Null, ownsStream: false, null, Timeout.InfiniteTimeSpan);
         var data = new byte[300];
-        writer.Write(data, 1);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var i = 0; i < 10_000; i++)
+        // Warm up past tiered compilation, then the least of three measured runs: a stray allocation of the
+        // runtime's (a late rejit on a loaded machine; 4 KB once in CI) only ever adds.
+        var least = AllocationProbe.Least(() =>
         {
-            writer.Write(data, i);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var i = 0; i < 10_000; i++)
+            {
+                writer.Write(data, i);
+            }
+        });
+        Assert.Equal(0, least);
     }
 }

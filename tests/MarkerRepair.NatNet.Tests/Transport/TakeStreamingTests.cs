@@ -4,6 +4,7 @@ using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.NatNet.Protocol;
 using MarkerRepair.NatNet.Transport.Streaming;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.NatNet.Tests.Transport;
 
@@ -116,13 +117,16 @@ public sealed class TakeStreamingTests
         var buffer = new byte[NatNetLimits.MaxPacketBytes];
         builder.Fill(0, frame, 0, 0);
         frame.TryWrite(buffer, NatNetVersion.V4_1);
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        for (var f = 0; f < 100; f++)
+        // The builder keeps no per-frame state, so every run fills the take's 100 frames again.
+        var allocated = AllocationProbe.Least(() =>
         {
-            builder.Fill(f, frame, f, f / 200.0);
-            frame.TryWrite(buffer, NatNetVersion.V4_1);
-        }
-        Assert.Equal(0, GC.GetAllocatedBytesForCurrentThread() - before);
+            for (var f = 0; f < 100; f++)
+            {
+                builder.Fill(f, frame, f, f / 200.0);
+                frame.TryWrite(buffer, NatNetVersion.V4_1);
+            }
+        });
+        Assert.Equal(0, allocated);
     }
 
     [Fact]

@@ -1,6 +1,7 @@
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Takes.C3d;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Takes.Tests.C3d;
 
@@ -19,9 +20,8 @@ public sealed class C3dAllocationTests
         var analog = new float[450 * 64];
         C3dDataReader.Read(data.Span, layout, C3dNumberFormat.Intel, 450, 0.001, positions, residuals, masks, analog);
 
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        C3dDataReader.Read(data.Span, layout, C3dNumberFormat.Intel, 450, 0.001, positions, residuals, masks, analog);
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+        var allocated = AllocationProbe.Least(() =>
+            C3dDataReader.Read(data.Span, layout, C3dNumberFormat.Intel, 450, 0.001, positions, residuals, masks, analog));
 
         Assert.Equal(0, allocated);
         Assert.Equal(0.24858334350585938, positions[0].X, 12);
@@ -37,9 +37,7 @@ public sealed class C3dAllocationTests
         var layout = new C3dDataLayout(26, 64, true, 0.0833333358f, false);
         C3dDataWriter.Write(Stream.Null, take, doc, map, layout, 0.001);
 
-        var before = GC.GetAllocatedBytesForCurrentThread();
-        C3dDataWriter.Write(Stream.Null, take, doc, map, layout, 0.001);
-        var allocated = GC.GetAllocatedBytesForCurrentThread() - before;
+        var allocated = AllocationProbe.Least(() => C3dDataWriter.Write(Stream.Null, take, doc, map, layout, 0.001));
 
         // One 672-byte frame buffer for 450 frames; any per-frame allocation would exceed this.
         Assert.InRange(allocated, 0, 2048);

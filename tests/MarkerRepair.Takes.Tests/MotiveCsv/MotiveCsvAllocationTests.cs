@@ -1,6 +1,7 @@
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Takes.MotiveCsv;
 using MarkerRepair.Takes.Trc;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Takes.Tests.MotiveCsv;
 
@@ -21,24 +22,10 @@ public sealed class MotiveCsvAllocationTests
         return ms.ToArray();
     }
 
-    private static long Allocated(Action action)
-    {
-        // Warm up (JIT, statics, and the tier-1 code and on-stack replacement of the long row loops, which can
-        // otherwise land in the measured call and allocate a few kilobytes there).
-        for (var i = 0; i < 4; i++)
-        {
-            action();
-        }
-        // The least of three measured calls: a stray allocation of the runtime's (a late rejit) only adds.
-        var least = long.MaxValue;
-        for (var i = 0; i < 3; i++)
-        {
-            var before = GC.GetAllocatedBytesForCurrentThread();
-            action();
-            least = Math.Min(least, GC.GetAllocatedBytesForCurrentThread() - before);
-        }
-        return least;
-    }
+    // Warm up (JIT, statics, and the tier-1 code and on-stack replacement of the long row loops, which can
+    // otherwise land in the measured call and allocate a few kilobytes there), then the least of three measured
+    // calls: a stray allocation of the runtime's (a late rejit) only adds.
+    private static long Allocated(Action action) => AllocationProbe.Least(action, warmUps: 4, runs: 3);
 
     /// <summary>Bytes of take storage per frame: 20 markers, 2 bodies with 3 attached markers each.</summary>
     private static long StoragePerFrame(bool bodies) => bodies
