@@ -474,7 +474,7 @@ internal sealed class EvaluationRun
                 continue;
             }
             clean++;
-            if (!result[i].IsValid || Vec3.Distance(result[i], truth[i]) > thresholdMetres)
+            if (Changed(result[i], truth[i], thresholdMetres))
             {
                 changed++;
                 if (inCleanTake[i])
@@ -508,11 +508,15 @@ internal sealed class EvaluationRun
         var mask = new bool[truth.Length];
         for (var i = 0; i < truth.Length; i++)
         {
-            mask[i] = truth[i].IsValid && (!result[i].IsValid || Vec3.Distance(result[i], truth[i]) > thresholdMetres);
+            mask[i] = truth[i].IsValid && Changed(result[i], truth[i], thresholdMetres);
         }
         _changedInCleanTake[repair] = mask;
         return mask;
     }
+
+    /// <summary>A clean sample the repair changed: emptied, or moved by more than the threshold (metres).</summary>
+    private static bool Changed(Vec3 result, Vec3 truth, double thresholdMetres) =>
+        !result.IsValid || Vec3.Distance(result, truth) > thresholdMetres;
 
     private static void Score(ErrorAccumulator accumulator, Vec3 estimate, Vec3 truth)
     {

@@ -36,6 +36,13 @@ public readonly record struct Quat(double X, double Y, double Z, double W)
     [MethodImpl(MethodImplOptions.AggressiveInlining)]
     public Quat Conjugate() => new(-X, -Y, -Z, W);
 
+    /// <summary>The 4-vector dot product of two quaternions (cosine of half the angle between unit rotations).</summary>
+    public static double Dot(Quat a, Quat b) => a.X * b.X + a.Y * b.Y + a.Z * b.Z + a.W * b.W;
+
+    /// <summary>This quaternion or its negation (the same rotation), whichever is on <paramref name="reference"/>'s
+    /// side (<c>dot &gt;= 0</c>): what averaging and exporting rotations over time need.</summary>
+    public Quat NearestTo(Quat reference) => Dot(this, reference) < 0 ? new Quat(-X, -Y, -Z, -W) : this;
+
     /// <summary>This quaternion scaled to unit norm.</summary>
     public Quat Normalized()
     {

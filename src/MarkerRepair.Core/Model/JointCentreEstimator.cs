@@ -38,10 +38,7 @@ internal static class JointCentreEstimator
             {
                 reference = rel;
             }
-            if (Dot(rel, reference) < 0)
-            {
-                rel = new Quat(-rel.X, -rel.Y, -rel.Z, -rel.W);
-            }
+            rel = rel.NearestTo(reference);
             qx += rel.X;
             qy += rel.Y;
             qz += rel.Z;
@@ -65,7 +62,7 @@ internal static class JointCentreEstimator
                 continue;
             }
             var rel = a.Rotation.Conjugate() * b.Rotation;
-            var angle = 2 * Math.Acos(Math.Min(1.0, Math.Abs(Dot(rel, mean))));
+            var angle = 2 * Math.Acos(Math.Min(1.0, Math.Abs(Quat.Dot(rel, mean))));
             angleSquares += angle * angle;
         }
         if (Math.Sqrt(angleSquares / frames) < minRelativeRotationRadians)
@@ -141,5 +138,4 @@ internal static class JointCentreEstimator
         return true;
     }
 
-    private static double Dot(Quat a, Quat b) => a.X * b.X + a.Y * b.Y + a.Z * b.Z + a.W * b.W;
 }

@@ -67,9 +67,9 @@ internal sealed class BodySegmentRecord
     /// </summary>
     internal static Quat Continuous(Quat q, ref Quat last)
     {
-        if (last.IsValid && q.X * last.X + q.Y * last.Y + q.Z * last.Z + q.W * last.W < 0)
+        if (last.IsValid)
         {
-            q = new Quat(-q.X, -q.Y, -q.Z, -q.W);
+            q = q.NearestTo(last);
         }
         last = q;
         return q;

@@ -169,11 +169,9 @@ public sealed class RepairContext
         {
             // A second opinion: the inverse-variance combination of the two.
             var previous = (double)OfferSd[marker];
-            var w1 = 1.0 / Math.Max(previous * previous, 1e-12);
-            var w2 = 1.0 / Math.Max(sdMetres * sdMetres, 1e-12);
-            OfferPosition[marker] = ((OfferPosition[marker] * w1) + (positionMetres * w2)) * (1.0 / (w1 + w2));
-            OfferSd[marker] = (float)CombinedSd(w1, w2, Math.Min(previous, sdMetres));
-            if (w2 <= w1)
+            OfferPosition[marker] = Combine(OfferPosition[marker], previous, positionMetres, sdMetres, out var combinedSd);
+            OfferSd[marker] = (float)combinedSd;
+            if (Weight(sdMetres) <= Weight(previous))
             {
                 return false;
             }
@@ -187,6 +185,22 @@ public sealed class RepairContext
         OfferFromFullFit[marker] = false;
         return true;
     }
+
+    /// <summary>
+    /// The inverse-variance combination of two estimates <paramref name="a"/> and <paramref name="b"/> with per-axis
+    /// standard deviations <paramref name="sdA"/> and <paramref name="sdB"/> (metres); its standard deviation, from
+    /// <see cref="CombinedSd"/>, in <paramref name="sd"/>.
+    /// </summary>
+    internal static Vec3 Combine(Vec3 a, double sdA, Vec3 b, double sdB, out double sd)
+    {
+        var wa = Weight(sdA);
+        var wb = Weight(sdB);
+        sd = CombinedSd(wa, wb, Math.Min(sdA, sdB));
+        return ((a * wa) + (b * wb)) * (1.0 / (wa + wb));
+    }
+
+    /// <summary>An estimate's inverse variance (its standard deviation floored at 1 um).</summary>
+    private static double Weight(double sd) => 1.0 / Math.Max(sd * sd, 1e-12);
 
     /// <summary>
     /// The standard deviation of the inverse-variance combination of two estimates with weights <paramref name="w1"/>

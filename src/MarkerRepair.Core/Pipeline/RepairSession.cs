@@ -849,10 +849,8 @@ public sealed class RepairSession
                 // A gap the filter still judges on its own, no older than its gap calibration reaches (beyond that its
                 // SD has not been checked against real extrapolation errors): its extrapolation and the stages'
                 // estimate, combined.
-                var wp = 1.0 / Math.Max(bestSd * bestSd, 1e-12);
-                var wo = 1.0 / Math.Max((double)offerSd * offerSd, 1e-12);
-                pos = ((ctx.PredictedPosition[i] * wp) + (pos * wo)) * (1.0 / (wp + wo));
-                offerSd = (float)RepairContext.CombinedSd(wp, wo, offerSd);
+                pos = RepairContext.Combine(ctx.PredictedPosition[i], bestSd, pos, offerSd, out var combinedSd);
+                offerSd = (float)combinedSd;
             }
             frame.Positions[i] = pos;
             frame.Provenance[i] = ctx.OfferSource[i];
@@ -888,11 +886,9 @@ public sealed class RepairSession
         {
             // A rejected measurement with both the filter's extrapolation and a stage's estimate that is not
             // trusted outright: their inverse-variance combination (independent errors), the filter left unfed.
-            var wp = 1.0 / Math.Max(bestSd * bestSd, 1e-12);
-            var wo = 1.0 / Math.Max((double)offerSd * offerSd, 1e-12);
-            frame.Positions[i] = (ctx.PredictedPosition[i] * wp + ctx.OfferPosition[i] * wo) * (1.0 / (wp + wo));
+            frame.Positions[i] = RepairContext.Combine(ctx.PredictedPosition[i], bestSd, ctx.OfferPosition[i], offerSd, out var combinedSd);
             frame.Provenance[i] = SampleProvenance.Corrected;
-            frame.SdMetres[i] = (float)RepairContext.CombinedSd(wp, wo, Math.Min(bestSd, offerSd));
+            frame.SdMetres[i] = (float)combinedSd;
             return;
         }
         if (_predictionValid[i])

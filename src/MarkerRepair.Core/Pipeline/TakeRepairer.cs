@@ -264,14 +264,11 @@ public static class TakeRepairer
                     residuals[idx] = sb;
                     continue;
                 }
-                var wf = 1.0 / ((double)sf * sf);
-                var wb = 1.0 / ((double)sb * sb);
-                positions[idx] = (pf * wf + pb * wb) * (1.0 / (wf + wb));
-                if (wb > wf)
+                positions[idx] = Blend(pf, sf, pb, sb, out var sd);
+                if (sb < sf)
                 {
                     provenance[idx] = frame.Provenance[m];
                 }
-                var sd = (float)Math.Sqrt(1.0 / (wf + wb));
                 realtimeSd[idx] = sd;
                 residuals[idx] = sd;
             }
@@ -376,12 +373,20 @@ public static class TakeRepairer
                 // an estimate, and blending in a weaker fill only helps when both are exactly honest).
                 continue;
             }
-            var wc = 1.0 / ((double)sc * sc);
-            var wp = 1.0 / ((double)sp * sp);
-            positions[i] = (current * wc + pca.Estimate[i] * wp) * (1.0 / (wc + wp));
+            positions[i] = Blend(current, sc, pca.Estimate[i], sp, out var sd);
             provenance[i] = SampleProvenance.Reconstructed;
-            residuals[i] = (float)Math.Sqrt(1.0 / (wc + wp));
+            residuals[i] = sd;
         }
+    }
+
+    /// <summary>The inverse-variance blend of two estimates of one sample (independent errors: the two passes, or a pass
+    /// and the reconstruction), with its standard deviation (per axis, metres).</summary>
+    private static Vec3 Blend(Vec3 a, float sdA, Vec3 b, float sdB, out float sd)
+    {
+        var wa = 1.0 / ((double)sdA * sdA);
+        var wb = 1.0 / ((double)sdB * sdB);
+        sd = (float)Math.Sqrt(1.0 / (wa + wb));
+        return (a * wa + b * wb) * (1.0 / (wa + wb));
     }
 
     private static MarkerRepairCounts[] Count(Take input, Take output)

@@ -189,7 +189,6 @@ internal sealed class RigidBodySolver
     /// Set by the stage from <see cref="RigidBodyStageOptions.PriorVelocityFadeSeconds"/> and the frame rate.</summary>
     public double PriorVelocityFadeFrames { get; set; }
 
-
     public int SegmentCount { get; }
 
     public int LayoutMarkerCount => _layoutCount;
@@ -712,7 +711,6 @@ internal sealed class RigidBodySolver
         var k = Math.Sin(half) / v;
         return new Quat(c.X * k, c.Y * k, c.Z * k, Math.Cos(half));
     }
-
 
     private static double Angle(Quat a, Quat b)
     {

@@ -367,7 +367,7 @@ internal sealed class SkeletonSolver
         {
             reference = q;
         }
-        var sign = q.X * reference.X + q.Y * reference.Y + q.Z * reference.Z + q.W * reference.W < 0 ? -1.0 : 1.0;
+        var sign = Quat.Dot(q, reference) < 0 ? -1.0 : 1.0;
         x += sign * q.X;
         y += sign * q.Y;
         z += sign * q.Z;

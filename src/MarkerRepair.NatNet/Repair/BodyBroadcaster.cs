@@ -6,6 +6,7 @@ using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Rigid;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.NatNet.Protocol;
+using static MarkerRepair.NatNet.Repair.WireValues;
 
 namespace MarkerRepair.NatNet.Repair;
 
@@ -43,15 +44,6 @@ internal sealed class BodyBroadcaster
 
     /// <summary>Our descriptions (rigid bodies, then the skeleton when the model has joints); empty without a model.</summary>
     public IReadOnlyList<DataDescription> Descriptions { get; private set; } = [];
-
-    /// <summary>Rigid bodies written per frame.</summary>
-    public int RigidBodyCount => _rigidCount;
-
-    /// <summary>The skeleton's id, or -1 when none is rebroadcast.</summary>
-    public int SkeletonId => _skeletonId;
-
-    /// <summary>The rigid-body id of segment <paramref name="segment"/> (model order), or -1 when it is not rebroadcast.</summary>
-    public int IdOf(int segment) => (uint)segment < (uint)_rigidCount ? _ids[segment] : -1;
 
     /// <summary>Follows the session's current model; true when the assets changed (clients should fetch the definitions again).</summary>
     public bool Sync(IBodyPoseSource? poses, MarkerLayout layout, ModelDefinitionsMessage? upstream)
@@ -147,8 +139,7 @@ internal sealed class BodyBroadcaster
                 _bones[s] = new RigidBodyData(id, _boneOffset[s], Quaternion.Identity, 0f, RigidBodyParams.None);
                 continue;
             }
-            var inverse = parent.Rotation.Conjugate();
-            var local = new RigidTransform(inverse * g.Rotation, inverse.Rotate(g.Translation - parent.Translation));
+            var local = new RigidTransform(parent.Rotation.Conjugate() * g.Rotation, parent.ApplyInverse(g.Translation));
             _bones[s] = Body(id, local, error, valid);
         }
         frame.AddSkeleton(_skeletonId, _bones.AsSpan(0, _segmentCount));
@@ -203,11 +194,6 @@ internal sealed class BodyBroadcaster
             return next <= NatNetBodyOptions.LastAssetId ? next++ : -1;
         }
 
-        var index = new Dictionary<string, int>(StringComparer.Ordinal);
-        for (var s = 0; s < n; s++)
-        {
-            index[segments[s].Name] = s;
-        }
         _parent = new int[n];
         Array.Fill(_parent, -1);
         _proximal = new Vec3[n];
@@ -215,7 +201,9 @@ internal sealed class BodyBroadcaster
         var joints = 0;
         foreach (var j in model.Joints)
         {
-            if (index.TryGetValue(j.Parent, out var p) && index.TryGetValue(j.Child, out var c))
+            var p = model.IndexOfSegment(j.Parent);
+            var c = model.IndexOfSegment(j.Child);
+            if ((uint)p < (uint)n && (uint)c < (uint)n)
             {
                 _parent[c] = p;
                 _proximal[c] = j.CentreInChildMetres;
@@ -291,8 +279,4 @@ internal sealed class BodyBroadcaster
         _rigidCount = rigidCount;
         Descriptions = descriptions;
     }
-
-    private static Vector3 ToVector3(Vec3 p) => new((float)p.X, (float)p.Y, (float)p.Z);
-
-    private static Quaternion ToQuaternion(Quat q) => new((float)q.X, (float)q.Y, (float)q.Z, (float)q.W);
 }

@@ -5,6 +5,7 @@ using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.NatNet.Protocol;
+using static MarkerRepair.NatNet.Repair.WireValues;
 using MarkerRepair.NatNet.Transport;
 using MarkerRepair.NatNet.Transport.Relay;
 using MarkerRepair.NatNet.Transport.Server;
@@ -680,7 +681,6 @@ public sealed class NatNetRepairProcessor : IFrameProcessor
 
     private static Vec3 ToVec3(Vector3 p) => new(p.X, p.Y, p.Z);
 
-    private static Vector3 ToVector3(Vec3 p) => new((float)p.X, (float)p.Y, (float)p.Z);
 
     private static float Finite(float sd) => float.IsFinite(sd) ? sd : 0f;
 }

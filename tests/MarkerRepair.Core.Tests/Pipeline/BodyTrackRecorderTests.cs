@@ -284,6 +284,18 @@ public sealed class BodyTrackRecorderTests
     }
 
     [Fact]
+    public void Continuous_KeepsTheSignOfTheLastOne_NotAPositiveW()
+    {
+        // Past a half turn W is negative: a continuous track keeps it so, where forcing W >= 0 would flip it.
+        var axis = new Vec3(0, 1, 0);
+        var last = Quat.FromAxisAngle(axis, 3.0);
+        var q = Quat.FromAxisAngle(axis, 3.3);
+        Assert.True(q.W < 0);
+        Assert.Equal(q, BodySegmentRecord.Continuous(q, ref last));
+        Assert.Equal(q, last);
+    }
+
+    [Fact]
     public void RecordBodiesOff_AddsNoTracks_AndTheInputsOwnTracksStayAsTheyAre()
     {
         var figure = CalibratedFigure.Figure;
