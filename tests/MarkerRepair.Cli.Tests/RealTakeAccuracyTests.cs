@@ -48,10 +48,12 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
-    public void TennisServe_Realtime_CorrectsSpikes_AndHalfUndoesSwaps()
+    public void TennisServe_Realtime_CorrectsSpikes_AndUndoesSwaps()
     {
         Assert.True(Tennis.Value[("spike", 0, "realtime")].Rmse < 0.4 * Tennis.Value[("spike", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "spike", 0));
-        Assert.True(Tennis.Value[("swap", 0, "realtime")].Rmse < 0.6 * Tennis.Value[("swap", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "swap", 0));
+        // On this gap list one swap starts inside the take's own glitches and is missed (21.9 mm against 210.5 mm
+        // as corrupted); every other swap is undone for its whole length.
+        Assert.True(Tennis.Value[("swap", 0, "realtime")].Rmse < 0.15 * Tennis.Value[("swap", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "swap", 0));
     }
 
     [Fact]

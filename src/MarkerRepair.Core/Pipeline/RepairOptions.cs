@@ -152,6 +152,31 @@ public sealed record RepairOptions
     public bool DetectSwaps { get; init; } = true;
 
     /// <summary>
+    /// A swap that was undone in the previous frame goes on while the exchanged measurements' summed squared
+    /// Mahalanobis distances to the two predictions stay below this many times the source labels' own (no gate
+    /// and no jump test: in fast motion those stop telling a lasting swap from motion). At a real swap's end the
+    /// source's labels fit several times better and it ends at once; the ratio carries a swap through the frames
+    /// of fast motion where both fits are poor (measured on the tennis serve: with 1 a third of its swaps end
+    /// early and then keep the wrong labels; swaps 22.6 mm RMSE with 1, 1.6 mm with 2, three seeds). Default 2.
+    /// </summary>
+    public double SwapKeepRatio { get; init; } = 2.0;
+
+    /// <summary>
+    /// Two markers that both passed their innovation gates but each moved like a jump (the paper's delta and the
+    /// floor) are exchanged only when the exchange fits this many times better than the source's labels. After
+    /// fast motion a wide gate can let the measurement a swap stole in. Default 4.
+    /// </summary>
+    public double InGateSwapRatio { get; init; } = 4.0;
+
+    /// <summary>
+    /// Frames in a row in which the distances to the steadiest partners of two exchanged markers must back the
+    /// source's labels before a lasting swap is ended on them (one frame of a glitch does not). Such geometry also
+    /// stops a swap from starting, at once. It needs the donor fill's statistics (every session
+    /// <see cref="RepairStages"/> builds). Default 3.
+    /// </summary>
+    public int SwapVetoFrames { get; init; } = 3;
+
+    /// <summary>
     /// Explicit smoothing of measured samples: when true, accepted measurements are replaced by the
     /// filter's estimate (realtime) or the smoother's (offline), provenance <c>Smoothed</c>. Default false:
     /// a measurement judged good passes through bit for bit.
@@ -207,6 +232,18 @@ public sealed record RepairOptions
         Positive(InnovationGateChiSquare, nameof(InnovationGateChiSquare), allowInfinity: true);
         NonNegative(GateFloorSpeedChangeMetresPerSecond, nameof(GateFloorSpeedChangeMetresPerSecond));
         NonNegative(GateSpeedFraction, nameof(GateSpeedFraction));
+        if (!(SwapKeepRatio >= 1) || double.IsInfinity(SwapKeepRatio))
+        {
+            throw Bad(nameof(SwapKeepRatio), SwapKeepRatio, "must be at least 1 and finite");
+        }
+        if (!(InGateSwapRatio >= 1) || double.IsInfinity(InGateSwapRatio))
+        {
+            throw Bad(nameof(InGateSwapRatio), InGateSwapRatio, "must be at least 1 and finite");
+        }
+        if (SwapVetoFrames < 1)
+        {
+            throw Bad(nameof(SwapVetoFrames), SwapVetoFrames, "must be at least 1 frame");
+        }
         if (ReacquireFrames < 2)
         {
             throw Bad(nameof(ReacquireFrames), ReacquireFrames, "must be at least 2");

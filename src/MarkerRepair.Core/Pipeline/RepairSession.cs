@@ -41,6 +41,7 @@ public sealed class RepairSession
     private readonly IFrameStage[] _identifyStages;
     private readonly IFrameStage[] _rigidStages;
     private readonly IFrameStage[] _skeletonStages;
+    private readonly ISwapGeometry? _swapGeometry;
     private readonly RepairContext _ctx;
     private readonly JumpRunTracker _runs;
     private readonly PiecewiseVelocitySampler _sampler;
@@ -63,7 +64,10 @@ public sealed class RepairSession
     private readonly int[] _swapPartner;
     private readonly int[] _newPartner;
     private readonly long[] _swapStartTick;
+    private readonly int[] _swapVetoRun;
+    private readonly long[] _filterStartTick;
     private readonly int[] _flagged;
+    private readonly int[] _inGateJumps;
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
     private readonly bool[] _reinit;
@@ -117,6 +121,14 @@ public sealed class RepairSession
         _identifyStages = StagesAt(stageList, FrameStagePoint.Identify);
         _rigidStages = StagesAt(stageList, FrameStagePoint.RigidBody);
         _skeletonStages = StagesAt(stageList, FrameStagePoint.Skeleton);
+        foreach (var stage in stageList)
+        {
+            if (stage is ISwapGeometry geometry)
+            {
+                _swapGeometry = geometry;
+                break;
+            }
+        }
 
         _ctx = new RepairContext(_names, options, frameRateHz, 4 * _n + 16);
         _runs = new JumpRunTracker(_n, options.ReacquireFrames, options.AcceptStepAfterFrames, options.ReacquireToleranceMetres);
@@ -140,7 +152,10 @@ public sealed class RepairSession
         _swapPartner = new int[_n];
         _newPartner = new int[_n];
         _swapStartTick = new long[_n];
+        _swapVetoRun = new int[_n];
+        _filterStartTick = new long[_n];
         _flagged = new int[_n];
+        _inGateJumps = new int[_n];
         _ownD2 = new double[_n];
         _gateExtra = new double[_n];
         _reinit = new bool[_n];
@@ -268,6 +283,8 @@ public sealed class RepairSession
         Array.Clear(_seen);
         Array.Clear(_inGap);
         Array.Fill(_swapPartner, -1);
+        Array.Clear(_filterStartTick);
+        Array.Clear(_swapVetoRun);
         Array.Fill(_lastOutput, Vec3.Missing);
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
@@ -346,6 +363,7 @@ public sealed class RepairSession
             ctx.ConfirmedMotion[i] = false;
             _suspicious[i] = false;
             _newPartner[i] = -1;
+            _ownD2[i] = double.NaN;
             if (ctx.TrackedArray[i])
             {
                 ref var f = ref _filters[i];
@@ -404,6 +422,7 @@ public sealed class RepairSession
         var floor2 = floor * floor;
         var speedFraction = Options.GateSpeedFraction;
         var flaggedCount = 0;
+        var inGateJumpCount = 0;
         for (var i = 0; i < _n; i++)
         {
             var st = ctx.StatusArray[i];
@@ -444,11 +463,27 @@ public sealed class RepairSession
                 continue;
             }
             EndRun(i);
+            if (_swapGeometry is not null && (_measuredLast[i] || _rejectedLast[i]) && WouldBeJump(i, delta2, floor2))
+            {
+                // Inside its gate but far from its prediction and its last output: a partner a flagged marker's
+                // swap may have taken (a wide gate after fast motion lets the stolen measurement in). Only a marker
+                // seen in the previous frame (accepted or rejected): one back from a gap has a coasted prediction,
+                // whose wide gate says nothing, and no track a swap could have taken it from. Only with the
+                // geometry to veto them: the filter alone then exchanged spiked markers with fast neighbours.
+                _inGateJumps[inGateJumpCount++] = i;
+            }
         }
 
-        if (Options.DetectSwaps && flaggedCount >= 2)
+        if (Options.DetectSwaps)
         {
-            ResolveSwaps(flaggedCount, gate, delta2, floor2);
+            if (_swapGeometry is not null)
+            {
+                ContinueSwaps();
+            }
+            if (flaggedCount + inGateJumpCount >= 2)
+            {
+                ResolveSwaps(flaggedCount, inGateJumpCount, gate, delta2, floor2);
+            }
         }
         ReportSwaps();
 
@@ -497,29 +532,37 @@ public sealed class RepairSession
     /// <summary>
     /// Among the markers that failed the jump test, finds pairs whose measurements fit each other's
     /// predictions (both within the gate) better than their own (lower summed squared Mahalanobis distance),
-    /// and exchanges their measurements back. Greedy, best partner first; O(F^2) in the F flagged markers.
+    /// and exchanges their measurements back. A flagged marker's partner may also be one that passed its gate but
+    /// moved like a jump (a wide gate after fast motion lets a stolen measurement in); two such markers need
+    /// <see cref="RepairOptions.InGateSwapRatio"/> times the better fit. The two measurements must lie about as far
+    /// apart as the predictions, and both filters must have run for a frame. The geometry (the distances to each
+    /// marker's steadiest partners) can veto an exchange the filters propose, and propose one they cannot see: at
+    /// 10 m/s and 50 Hz a marker moves further in a frame than a swap displaces it. Greedy, best partner first;
+    /// O(F^2) in the F candidates.
     /// </summary>
-    private void ResolveSwaps(int flaggedCount, double gate, double delta2, double floor2)
+    private void ResolveSwaps(int flaggedCount, int inGateJumpCount, double gate, double delta2, double floor2)
     {
         var ctx = _ctx;
-        for (var a = 0; a < flaggedCount; a++)
+        var total = flaggedCount + inGateJumpCount;
+        for (var a = 0; a < total; a++)
         {
-            var i = _flagged[a];
-            if (_newPartner[i] >= 0 || !WouldBeJump(i, delta2, floor2))
+            var i = a < flaggedCount ? _flagged[a] : _inGateJumps[a - flaggedCount];
+            if (_newPartner[i] >= 0 || !WouldBeJump(i, delta2, floor2) || !Settled(i))
             {
                 continue;
             }
             var best = -1;
+            var geometricBest = -1;
             var bestCost = double.PositiveInfinity;
-            for (var b = a + 1; b < flaggedCount; b++)
+            for (var b = a + 1; b < total; b++)
             {
-                var j = _flagged[b];
-                if (_newPartner[j] >= 0 || !WouldBeJump(j, delta2, floor2))
+                var j = b < flaggedCount ? _flagged[b] : _inGateJumps[b - flaggedCount];
+                if (_newPartner[j] >= 0 || !WouldBeJump(j, delta2, floor2) || !Settled(j))
                 {
                     continue;
                 }
                 var dij = _filters[i].MahalanobisSquared(ctx.Raw[j], _r, _gateExtra[i]);
-                if (dij > gate)
+                if (dij > gate || !Distinct(i, j))
                 {
                     continue;
                 }
@@ -529,23 +572,112 @@ public sealed class RepairSession
                     continue;
                 }
                 var cost = dij + dji;
-                if (cost < _ownD2[i] + _ownD2[j] && cost < bestCost)
+                // Two markers that both passed their gates are exchanged only on much the better fit.
+                var margin = a < flaggedCount ? 1.0 : Options.InGateSwapRatio;
+                if (cost * margin < _ownD2[i] + _ownD2[j] && cost < bestCost)
                 {
                     bestCost = cost;
                     best = j;
                 }
+                else if (best < 0 && geometricBest < 0 && _swapGeometry is not null && _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray) > 0)
+                {
+                    geometricBest = j;
+                }
             }
-            if (best >= 0)
+            if (best < 0 && geometricBest >= 0)
             {
-                (ctx.Raw[i], ctx.Raw[best]) = (ctx.Raw[best], ctx.Raw[i]);
-                ctx.StatusArray[i] = MeasurementStatus.Swapped;
-                ctx.StatusArray[best] = MeasurementStatus.Swapped;
-                _newPartner[i] = best;
-                _newPartner[best] = i;
-                _runs.Clear(i);
-                _runs.Clear(best);
+                Exchange(i, geometricBest);
+                _swapVetoRun[Math.Min(i, geometricBest)] = 0;
+            }
+            else if (best >= 0 && !(_swapGeometry is not null && _swapGeometry.Judge(i, best, ctx.Raw, ctx.StatusArray) < 0))
+            {
+                Exchange(i, best);
+                _swapVetoRun[Math.Min(i, best)] = 0;
             }
         }
+    }
+
+    /// <summary>
+    /// A swap undone in the previous frame goes on while the exchanged measurements' summed squared Mahalanobis
+    /// distances to the two predictions stay below <see cref="RepairOptions.SwapKeepRatio"/> times the source
+    /// labels' own, with no gate or jump test: once the filters follow the true tracks, a swap that lasts shows as
+    /// an exchange every frame, and in fast motion the jump test and the gate stop telling it apart from motion
+    /// (the labels would then be taken over for good). It ends when the source's own labels fit clearly better,
+    /// when either marker is not measured, or when the distances to the two markers' steadiest partners (the donor
+    /// fill's statistics) back the source's labels for <see cref="RepairOptions.SwapVetoFrames"/> frames in a row:
+    /// the filters alone cannot tell a lasting swap from an exchange that should never have started, since after
+    /// it they follow whichever tracks they were given. So it runs only beside a stage that knows the geometry
+    /// (<see cref="ISwapGeometry"/>, the donor fill); the filter alone judges every frame afresh, as the paper's
+    /// detector (on the tennis serve, carrying swaps without the geometry changed 8,300 clean samples instead of 3,400).
+    /// </summary>
+    private void ContinueSwaps()
+    {
+        var ctx = _ctx;
+        var keep = Options.SwapKeepRatio;
+        var vetoFrames = Options.SwapVetoFrames;
+        for (var i = 0; i < _n; i++)
+        {
+            var j = _swapPartner[i];
+            if (j <= i || _swapPartner[j] != i || _newPartner[i] >= 0 || _newPartner[j] >= 0)
+            {
+                continue;
+            }
+            var own = _ownD2[i] + _ownD2[j];
+            if (!double.IsFinite(own))
+            {
+                continue; // a marker missing, or its prediction not valid
+            }
+            var dij = _filters[i].MahalanobisSquared(ctx.Raw[j], _r, _gateExtra[i]);
+            var dji = _filters[j].MahalanobisSquared(ctx.Raw[i], _r, _gateExtra[j]);
+            if (!(dij + dji < keep * own))
+            {
+                continue;
+            }
+            var geometry = _swapGeometry is null ? 0 : _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray);
+            if (geometry < 0)
+            {
+                // The partners' distances back the source's labels: a glitch of one frame does not end the swap, a
+                // few frames in a row do.
+                if (++_swapVetoRun[i] >= vetoFrames)
+                {
+                    continue;
+                }
+            }
+            else
+            {
+                _swapVetoRun[i] = 0;
+            }
+            Exchange(i, j);
+        }
+    }
+
+    /// <summary>A swap exchanges two markers' measurements, so the two lie about as far apart as their predictions;
+    /// two measurements on one spot (a ghost, a merge, a glitch on a neighbour) are no swap.</summary>
+    private bool Distinct(int i, int j)
+    {
+        var ctx = _ctx;
+        var measured = (ctx.Raw[i] - ctx.Raw[j]).Length;
+        var predicted = (ctx.PredictedPosition[i] - ctx.PredictedPosition[j]).Length;
+        return measured >= 0.5 * predicted && measured <= 2.0 * predicted;
+    }
+
+    /// <summary>A filter started (or restarted) in the previous frame has a velocity from its start alone: too new
+    /// to say a measurement was taken from it (on the tennis serve, markers back from the take's own glitches were
+    /// otherwise exchanged with a neighbour and kept so; a longer wait missed swaps of fast markers).</summary>
+    private const long SwapSettleFrames = 2;
+
+    private bool Settled(int i) => _tick - _filterStartTick[i] >= SwapSettleFrames;
+
+    private void Exchange(int i, int j)
+    {
+        var ctx = _ctx;
+        (ctx.Raw[i], ctx.Raw[j]) = (ctx.Raw[j], ctx.Raw[i]);
+        ctx.StatusArray[i] = MeasurementStatus.Swapped;
+        ctx.StatusArray[j] = MeasurementStatus.Swapped;
+        _newPartner[i] = j;
+        _newPartner[j] = i;
+        _runs.Clear(i);
+        _runs.Clear(j);
     }
 
     /// <summary>A swap is only undone for markers whose own measurement fails the jump test too (the paper's
@@ -712,6 +844,7 @@ public sealed class RepairSession
                 {
                     var v = _reinit[i] ? _reinitVelocity[i] : Vec3.Zero;
                     f.Initialize(z, v, _r, 0, _ks.InitialVelocityVariance);
+                    _filterStartTick[i] = _tick;
                     _sampler.Clear(i);
                     _acceleration.Reset(i);
                     if (!_reinit[i])
@@ -865,6 +998,7 @@ public sealed class RepairSession
                 else
                 {
                     f.Initialize(pos, Vec3.Zero, variance, 0, _ks.InitialVelocityVariance);
+                    _filterStartTick[i] = _tick;
                     _acceleration.Reset(i);
                     ctx.TrackedArray[i] = true;
                     _seen[i] = true;

@@ -25,7 +25,7 @@ namespace MarkerRepair.Core.Rigid;
 /// <see cref="SampleProvenance.RigidBody"/>. Positions metres. Preallocated; allocation-free per frame; not
 /// thread-safe (one session's thread).</para>
 /// </summary>
-public sealed class DonorFillStage : IFrameStage
+public sealed class DonorFillStage : IFrameStage, ISwapGeometry
 {
     /// <summary>Gap-age buckets of the calibration: ages 1, 2, 4, ..., 256 frames.</summary>
     internal const int Buckets = 9;
@@ -289,6 +289,101 @@ public sealed class DonorFillStage : IFrameStage
         _lastRotation[i] = Quat.Identity;
         _refValid[i] = count >= 3 && _ref[baseIndex + i].IsValid;
     }
+
+    /// <inheritdoc />
+    int ISwapGeometry.Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status)
+    {
+        var own = 0.0;
+        var exchanged = 0.0;
+        var partners = 0;
+        Score(i, raw[i], raw[j], j, raw, status, ref own, ref exchanged, ref partners);
+        Score(j, raw[j], raw[i], i, raw, status, ref own, ref exchanged, ref partners);
+        var verdict = 0;
+        if (partners >= SwapJudgePartners)
+        {
+            if (SwapJudgeSourceRatio * own <= exchanged && exchanged >= SwapJudgeMinError * partners)
+            {
+                verdict = -1;
+            }
+            else if (SwapJudgeRatio * exchanged <= own && own >= SwapJudgeMinError * partners)
+            {
+                verdict = 1;
+            }
+        }
+        return verdict;
+    }
+
+    /// <summary>Adds, over marker <paramref name="i"/>'s best-ranked partners measured in this frame (the lowest
+    /// spread of their distance to it), the squared normalised distance errors (capped) of the source's position
+    /// <paramref name="source"/> and of the exchanged one.</summary>
+    private void Score(int i, Vec3 source, Vec3 exchange, int other, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
+        ref double own, ref double exchanged, ref int partners)
+    {
+        if (!source.IsValid || !exchange.IsValid)
+        {
+            return;
+        }
+        Span<int> best = stackalloc int[SwapJudgeRanked];
+        Span<double> bestSd = stackalloc double[SwapJudgeRanked];
+        var count = 0;
+        for (var p = 0; p < _n; p++)
+        {
+            if (p == i || p == other || status[p] == MeasurementStatus.Missing || !raw[p].IsValid)
+            {
+                continue;
+            }
+            var sd = _pairs.Sd(i, p);
+            if (!(sd <= SwapJudgeMaxSdMetres) || (count == SwapJudgeRanked && sd >= bestSd[count - 1]))
+            {
+                continue;
+            }
+            var at = count < SwapJudgeRanked ? count++ : count - 1;
+            while (at > 0 && bestSd[at - 1] > sd)
+            {
+                bestSd[at] = bestSd[at - 1];
+                best[at] = best[at - 1];
+                at--;
+            }
+            bestSd[at] = sd;
+            best[at] = p;
+        }
+        for (var k = 0; k < count; k++)
+        {
+            var p = best[k];
+            var mean = _pairs.Mean(i, p);
+            var scale = bestSd[k] + SwapJudgeSdFloorMetres;
+            var zo = ((source - raw[p]).Length - mean) / scale;
+            var ze = ((exchange - raw[p]).Length - mean) / scale;
+            own += Math.Min(zo * zo, SwapJudgeCap);
+            exchanged += Math.Min(ze * ze, SwapJudgeCap);
+            partners++;
+        }
+    }
+
+    /// <summary>Partners per marker the swap judge scores: the lowest spread of their distance to it.</summary>
+    internal const int SwapJudgeRanked = 4;
+
+    /// <summary>Partners whose distance to the marker has spread more than this are no evidence, metres.</summary>
+    internal const double SwapJudgeMaxSdMetres = 0.05;
+
+    /// <summary>Added to a pair's spread when a distance error is normalised, metres (skin markers and noise).</summary>
+    internal const double SwapJudgeSdFloorMetres = 0.003;
+
+    /// <summary>Most a single partner adds (a squared normalised error of five spreads): one glitched partner cannot decide.</summary>
+    internal const double SwapJudgeCap = 25;
+
+    /// <summary>Fewest partners (of the two markers together) for a verdict.</summary>
+    internal const int SwapJudgePartners = 2;
+
+    /// <summary>An exchange wins when the source's labels' summed error is at least this many times the exchange's.</summary>
+    internal const double SwapJudgeRatio = 3;
+
+    /// <summary>For the source's labels the ratio is only this: they need no proof, and the statistics soon learn
+    /// from an exchange that should not have started (on the tennis serve they backed one within 20 frames).</summary>
+    internal const double SwapJudgeSourceRatio = 2;
+
+    /// <summary>... and at least this per partner (two spreads squared): two labellings that both fit are a tie.</summary>
+    internal const double SwapJudgeMinError = 4;
 
     /// <summary>Inserts donor <paramref name="j"/> with spread <paramref name="sd"/> into the ranking of
     /// <paramref name="count"/> entries at <paramref name="at0"/> (ascending spread), keeping at most

@@ -1,0 +1,20 @@
+using MarkerRepair.Core.Geometry;
+
+namespace MarkerRepair.Core.Pipeline;
+
+/// <summary>
+/// A stage that knows which distances between markers stay constant, asked by the session about the two markers
+/// of a possible swap: before it exchanges their measurements, while it keeps exchanging them, and when the filters
+/// cannot tell. In a symmetric group an exchange keeps every distance, so the judge must be able to say that it
+/// cannot tell; and its statistics soon learn from an exchange that went unnoticed, so it decides within frames.
+/// </summary>
+internal interface ISwapGeometry
+{
+    /// <summary>
+    /// Which labelling of markers <paramref name="i"/> and <paramref name="j"/> their partners' distances in this frame
+    /// back: negative when the source's labels agree with them and the exchanged ones clearly do not, positive for the
+    /// reverse, zero when the geometry cannot tell (a symmetric group, too few partners, both or neither fit).
+    /// <paramref name="raw"/> holds the source's measurements (metres) and <paramref name="status"/> which of them are measured.
+    /// </summary>
+    int Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status);
+}
