@@ -51,7 +51,7 @@ public sealed class RealTakeAccuracyTests
     public void TennisServe_Realtime_CorrectsSpikes_AndUndoesSwaps()
     {
         Assert.True(Tennis.Value[("spike", 0, "realtime")].Rmse < 0.4 * Tennis.Value[("spike", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "spike", 0));
-        // On this gap list one swap starts inside the take's own glitches and is missed (21.9 mm against 210.5 mm
+        // On this gap list one swap starts inside the take's own glitches and is missed (21.6 mm against 210.5 mm
         // as corrupted); every other swap is undone for its whole length.
         Assert.True(Tennis.Value[("swap", 0, "realtime")].Rmse < 0.15 * Tennis.Value[("swap", 0, "as-corrupted")].Rmse, Describe(Tennis.Value, "swap", 0));
     }

@@ -156,15 +156,19 @@ public sealed record RepairOptions
     /// Mahalanobis distances to the two predictions stay below this many times the source labels' own (no gate
     /// and no jump test: in fast motion those stop telling a lasting swap from motion). At a real swap's end the
     /// source's labels fit several times better and it ends at once; the ratio carries a swap through the frames
-    /// of fast motion where both fits are poor (measured on the tennis serve: with 1 a third of its swaps end
-    /// early and then keep the wrong labels; swaps 22.6 mm RMSE with 1, 1.6 mm with 2, three seeds). Default 2.
+    /// of fast motion where both fits are poor (measured on the tennis serve, three seeds, before the geometry
+    /// judge was added: with 1 a third of its swaps ended early and then kept the wrong labels, 22.6 mm RMSE; with
+    /// 2, 1.6 mm). Only with a stage that knows the geometry beside the filter (the donor fill, in every session
+    /// <see cref="RepairStages"/> builds for up to <see cref="RepairStages.MaxDonorFillMarkers"/> markers); the
+    /// filter alone judges every frame afresh. Default 2.
     /// </summary>
     public double SwapKeepRatio { get; init; } = 2.0;
 
     /// <summary>
     /// Two markers that both passed their innovation gates but each moved like a jump (the paper's delta and the
-    /// floor) are exchanged only when the exchange fits this many times better than the source's labels. After
-    /// fast motion a wide gate can let the measurement a swap stole in. Default 4.
+    /// floor) are exchanged when the exchange fits this many times better than the source's labels (or when the
+    /// geometry judge backs the exchange). After fast motion a wide gate can let the measurement a swap stole in.
+    /// Only with a stage that knows the geometry, as <see cref="SwapKeepRatio"/>. Default 4.
     /// </summary>
     public double InGateSwapRatio { get; init; } = 4.0;
 
@@ -172,7 +176,7 @@ public sealed record RepairOptions
     /// Frames in a row in which the distances to the steadiest partners of two exchanged markers must back the
     /// source's labels before a lasting swap is ended on them (one frame of a glitch does not). Such geometry also
     /// stops a swap from starting, at once. It needs the donor fill's statistics (every session
-    /// <see cref="RepairStages"/> builds). Default 3.
+    /// <see cref="RepairStages"/> builds for up to <see cref="RepairStages.MaxDonorFillMarkers"/> markers). Default 3.
     /// </summary>
     public int SwapVetoFrames { get; init; } = 3;
 

@@ -68,6 +68,7 @@ public sealed class RepairSession
     private readonly long[] _filterStartTick;
     private readonly int[] _flagged;
     private readonly int[] _inGateJumps;
+    private readonly bool[] _doubtful;
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
     private readonly bool[] _reinit;
@@ -156,6 +157,7 @@ public sealed class RepairSession
         _filterStartTick = new long[_n];
         _flagged = new int[_n];
         _inGateJumps = new int[_n];
+        _doubtful = new bool[_n];
         _ownD2 = new double[_n];
         _gateExtra = new double[_n];
         _reinit = new bool[_n];
@@ -364,6 +366,8 @@ public sealed class RepairSession
             _suspicious[i] = false;
             _newPartner[i] = -1;
             _ownD2[i] = double.NaN;
+            // In a swap, or (below) failing the jump test: no evidence for the geometry judge this frame.
+            _doubtful[i] = _swapPartner[i] >= 0;
             if (ctx.TrackedArray[i])
             {
                 ref var f = ref _filters[i];
@@ -460,6 +464,7 @@ public sealed class RepairSession
             {
                 // Outside the gate: a swap candidate, and a jump if the paper's test and the floor agree.
                 _flagged[flaggedCount++] = i;
+                _doubtful[i] = true;
                 continue;
             }
             EndRun(i);
@@ -478,7 +483,7 @@ public sealed class RepairSession
         {
             if (_swapGeometry is not null)
             {
-                ContinueSwaps();
+                ContinueSwaps(gate);
             }
             if (flaggedCount + inGateJumpCount >= 2)
             {
@@ -579,17 +584,17 @@ public sealed class RepairSession
                     bestCost = cost;
                     best = j;
                 }
-                else if (best < 0 && geometricBest < 0 && _swapGeometry is not null && _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray) > 0)
+                else if (best < 0 && geometricBest < 0 && _swapGeometry is not null && _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray, _doubtful) > 0)
                 {
                     geometricBest = j;
                 }
             }
-            if (best < 0 && geometricBest >= 0)
+            if (best >= 0 && _swapGeometry is not null && _swapGeometry.Judge(i, best, ctx.Raw, ctx.StatusArray, _doubtful) < 0)
             {
-                Exchange(i, geometricBest);
-                _swapVetoRun[Math.Min(i, geometricBest)] = 0;
+                best = -1; // the partners' distances back the source's labels
             }
-            else if (best >= 0 && !(_swapGeometry is not null && _swapGeometry.Judge(i, best, ctx.Raw, ctx.StatusArray) < 0))
+            best = best >= 0 ? best : geometricBest;
+            if (best >= 0)
             {
                 Exchange(i, best);
                 _swapVetoRun[Math.Min(i, best)] = 0;
@@ -602,15 +607,18 @@ public sealed class RepairSession
     /// distances to the two predictions stay below <see cref="RepairOptions.SwapKeepRatio"/> times the source
     /// labels' own, with no gate or jump test: once the filters follow the true tracks, a swap that lasts shows as
     /// an exchange every frame, and in fast motion the jump test and the gate stop telling it apart from motion
-    /// (the labels would then be taken over for good). It ends when the source's own labels fit clearly better,
-    /// when either marker is not measured, or when the distances to the two markers' steadiest partners (the donor
+    /// (the labels would then be taken over for good). Within it, a glitch on one slot (outside the new marker's
+    /// gate, no better than the old fit) is held off and only the other measurement handed over; a merge (both on one
+    /// spot) holds both off; with one marker unseen the other's measurement goes to the marker whose label it carries;
+    /// with both unseen the swap waits. It ends when the source's own labels fit clearly better, when the one seen no
+    /// longer fits its partner, or when the distances to the two markers' steadiest partners (the donor
     /// fill's statistics) back the source's labels for <see cref="RepairOptions.SwapVetoFrames"/> frames in a row:
     /// the filters alone cannot tell a lasting swap from an exchange that should never have started, since after
     /// it they follow whichever tracks they were given. So it runs only beside a stage that knows the geometry
     /// (<see cref="ISwapGeometry"/>, the donor fill); the filter alone judges every frame afresh, as the paper's
     /// detector (on the tennis serve, carrying swaps without the geometry changed 8,300 clean samples instead of 3,400).
     /// </summary>
-    private void ContinueSwaps()
+    private void ContinueSwaps(double gate)
     {
         var ctx = _ctx;
         var keep = Options.SwapKeepRatio;
@@ -622,18 +630,22 @@ public sealed class RepairSession
             {
                 continue;
             }
-            var own = _ownD2[i] + _ownD2[j];
-            if (!double.IsFinite(own))
+            var ownI = OwnD2(i);
+            var ownJ = OwnD2(j);
+            var hasI = double.IsFinite(ownI);
+            var hasJ = double.IsFinite(ownJ);
+            if (!hasI || !hasJ)
             {
-                continue; // a marker missing, or its prediction not valid
+                ContinueWithOne(i, j, hasI ? ownI : ownJ, hasI, hasJ, keep);
+                continue;
             }
             var dij = _filters[i].MahalanobisSquared(ctx.Raw[j], _r, _gateExtra[i]);
             var dji = _filters[j].MahalanobisSquared(ctx.Raw[i], _r, _gateExtra[j]);
-            if (!(dij + dji < keep * own))
+            if (!(dij + dji < keep * (ownI + ownJ)))
             {
                 continue;
             }
-            var geometry = _swapGeometry is null ? 0 : _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray);
+            var geometry = _swapGeometry is null ? 0 : _swapGeometry.Judge(i, j, ctx.Raw, ctx.StatusArray, _doubtful);
             if (geometry < 0)
             {
                 // The partners' distances back the source's labels: a glitch of one frame does not end the swap, a
@@ -647,8 +659,117 @@ public sealed class RepairSession
             {
                 _swapVetoRun[i] = 0;
             }
-            Exchange(i, j);
+            if (Merged(i, j))
+            {
+                // Both measurements on one spot (a merge, a ghost): neither says which marker it is; the swap is kept
+                // and both are held off for this frame.
+                Keep(i, j);
+                ctx.StatusArray[i] = MeasurementStatus.Rejected;
+                ctx.StatusArray[j] = MeasurementStatus.Rejected;
+                continue;
+            }
+            // Each exchanged measurement on its own: one outside its new marker's gate that fits it no better than the
+            // source's label fits the old (a glitch on one slot) is held off, and only the other is handed over.
+            var toI = dij <= gate || dij < keep * ownI;
+            var toJ = dji <= gate || dji < keep * ownJ;
+            if (toI && toJ)
+            {
+                Exchange(i, j);
+            }
+            else if (toJ)
+            {
+                HandOver(i, j, rejectFrom: true);
+            }
+            else if (toI)
+            {
+                HandOver(j, i, rejectFrom: true);
+            }
+            else
+            {
+                Keep(i, j);
+                ctx.StatusArray[i] = MeasurementStatus.Rejected;
+                ctx.StatusArray[j] = MeasurementStatus.Rejected;
+            }
         }
+    }
+
+    /// <summary>
+    /// A swap where one marker, or both, are not measured (or have no valid prediction) this frame: the one measured
+    /// still carries the other's label while it fits the other's prediction within the keep ratio of its own, and
+    /// goes to it; with neither measured the swap waits (it is judged again when they are). Otherwise it ends.
+    /// </summary>
+    private void ContinueWithOne(int i, int j, double own, bool hasI, bool hasJ, double keep)
+    {
+        var ctx = _ctx;
+        if (!hasI && !hasJ)
+        {
+            if (ctx.StatusArray[i] == MeasurementStatus.Missing && ctx.StatusArray[j] == MeasurementStatus.Missing)
+            {
+                Keep(i, j);
+            }
+            return;
+        }
+        var from = hasI ? i : j;
+        var to = hasI ? j : i;
+        if (ctx.StatusArray[to] != MeasurementStatus.Missing || !_predictionValid[to])
+        {
+            return;
+        }
+        var cross = _filters[to].MahalanobisSquared(ctx.Raw[from], _r, _gateExtra[to]);
+        if (cross < keep * own)
+        {
+            HandOver(from, to, rejectFrom: false);
+        }
+    }
+
+    /// <summary>The squared Mahalanobis distance of marker <paramref name="i"/>'s measurement to its prediction as the jump
+    /// test found it; for a marker back from a gap the stages bridged (which that test leaves to the stages) its distance
+    /// to the prediction of the filter they fed; NaN when it is not measured or has no valid prediction.</summary>
+    private double OwnD2(int i)
+    {
+        if (double.IsFinite(_ownD2[i]))
+        {
+            return _ownD2[i];
+        }
+        var ctx = _ctx;
+        if (ctx.StatusArray[i] == MeasurementStatus.Missing || !_predictionValid[i] || !ctx.Raw[i].IsValid)
+        {
+            return double.NaN;
+        }
+        _gateExtra[i] = 0;
+        return _filters[i].MahalanobisSquared(ctx.Raw[i], _r, 0);
+    }
+
+    /// <summary>Marker <paramref name="from"/>'s measurement goes to <paramref name="to"/> (the source's swap goes on);
+    /// <paramref name="from"/> keeps the other slot's measurement as rejected, or is missing.</summary>
+    private void HandOver(int from, int to, bool rejectFrom)
+    {
+        var ctx = _ctx;
+        var measurement = ctx.Raw[from];
+        ctx.Raw[from] = rejectFrom ? ctx.Raw[to] : Vec3.Missing;
+        ctx.Raw[to] = measurement;
+        ctx.StatusArray[to] = MeasurementStatus.Swapped;
+        ctx.StatusArray[from] = rejectFrom ? MeasurementStatus.Rejected : MeasurementStatus.Missing;
+        Keep(from, to);
+        _runs.Clear(from);
+        _runs.Clear(to);
+    }
+
+    /// <summary>The swap of <paramref name="i"/> and <paramref name="j"/> goes on into the next frame.</summary>
+    private void Keep(int i, int j)
+    {
+        _newPartner[i] = j;
+        _newPartner[j] = i;
+    }
+
+    /// <summary>Two measurements on one spot, while the predictions are apart: a merge or a ghost. In a swap that goes on
+    /// through fast motion the predictions stray too far for the test of a swap's start (<see cref="Distinct"/>).</summary>
+    private bool Merged(int i, int j)
+    {
+        var ctx = _ctx;
+        var measured = (ctx.Raw[i] - ctx.Raw[j]).Length;
+        var predicted = (ctx.PredictedPosition[i] - ctx.PredictedPosition[j]).Length;
+        return measured < 0.25 * predicted;
     }
 
     /// <summary>A swap exchanges two markers' measurements, so the two lie about as far apart as their predictions;

@@ -291,13 +291,13 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     }
 
     /// <inheritdoc />
-    int ISwapGeometry.Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status)
+    int ISwapGeometry.Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful)
     {
         var own = 0.0;
         var exchanged = 0.0;
         var partners = 0;
-        Score(i, raw[i], raw[j], j, raw, status, ref own, ref exchanged, ref partners);
-        Score(j, raw[j], raw[i], i, raw, status, ref own, ref exchanged, ref partners);
+        Score(i, raw[i], raw[j], j, raw, status, doubtful, ref own, ref exchanged, ref partners);
+        Score(j, raw[j], raw[i], i, raw, status, doubtful, ref own, ref exchanged, ref partners);
         var verdict = 0;
         if (partners >= SwapJudgePartners)
         {
@@ -317,7 +317,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     /// spread of their distance to it), the squared normalised distance errors (capped) of the source's position
     /// <paramref name="source"/> and of the exchanged one.</summary>
     private void Score(int i, Vec3 source, Vec3 exchange, int other, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
-        ref double own, ref double exchanged, ref int partners)
+        ReadOnlySpan<bool> doubtful, ref double own, ref double exchanged, ref int partners)
     {
         if (!source.IsValid || !exchange.IsValid)
         {
@@ -328,7 +328,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         var count = 0;
         for (var p = 0; p < _n; p++)
         {
-            if (p == i || p == other || status[p] == MeasurementStatus.Missing || !raw[p].IsValid)
+            if (p == i || p == other || status[p] == MeasurementStatus.Missing || !raw[p].IsValid || doubtful[p])
             {
                 continue;
             }

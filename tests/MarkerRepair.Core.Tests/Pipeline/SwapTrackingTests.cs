@@ -3,6 +3,7 @@ using MarkerRepair.Core.Frames;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Rigid;
+using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Rigid;
 using Xunit.Abstractions;
 
@@ -73,14 +74,27 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
 
         /// <summary>Loads frame <paramref name="f"/>, markers <paramref name="a"/> and <paramref name="b"/> exchanged when
         /// <paramref name="swapped"/> says so (as a labeller that mixed them up).</summary>
-        public void Load(MarkerFrame frame, int f, int a, int b, bool swapped)
+        public void Load(MarkerFrame frame, int f, int a, int b, bool swapped) =>
+            Load(frame, f, (_, m) => !swapped ? m : m == a ? b : m == b ? a : m);
+
+        /// <summary>Loads frame <paramref name="f"/> with slot m carrying marker <paramref name="sourceOf"/>(f, m)'s
+        /// measurement, changed by <paramref name="edit"/> (Missing hides the slot).</summary>
+        public void Load(MarkerFrame frame, int f, Func<int, int, int> sourceOf, Func<int, int, Vec3, Vec3>? edit = null)
         {
             frame.FrameNumber = f;
             frame.TimestampSeconds = f / Rate;
             for (var m = 0; m < Markers; m++)
             {
-                var source = !swapped ? m : m == a ? b : m == b ? a : m;
-                frame.SetMeasured(m, Measured[f][source], float.NaN);
+                var p = Measured[f][sourceOf(f, m)];
+                p = edit is null ? p : edit(f, m, p);
+                if (p.IsValid)
+                {
+                    frame.SetMeasured(m, p, float.NaN);
+                }
+                else
+                {
+                    frame.SetMissing(m);
+                }
             }
         }
     }
@@ -94,7 +108,13 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
 
     /// <summary>Runs a session over the fast hand with markers <see cref="SwapA"/> and <see cref="SwapB"/> exchanged over
     /// the swap's frames; per frame the largest distance of the two markers' outputs from their truth, metres.</summary>
-    private static double[] Run(FastHand scene, IReadOnlyList<IFrameStage> stages, out List<RepairEvent> events)
+    private static double[] Run(FastHand scene, IReadOnlyList<IFrameStage> stages, out List<RepairEvent> events) =>
+        Run(scene, stages, (f, m) => !Swapped(f) ? m : m == SwapA ? SwapB : m == SwapB ? SwapA : m, null, [SwapA, SwapB], out events);
+
+    /// <summary>As above with any source labelling and edits; per frame the largest error over <paramref name="watched"/>
+    /// (markers hidden or edited in that frame left out).</summary>
+    private static double[] Run(FastHand scene, IReadOnlyList<IFrameStage> stages, Func<int, int, int> sourceOf,
+        Func<int, int, Vec3, Vec3>? edit, int[] watched, out List<RepairEvent> events)
     {
         var session = new RepairSession(FastHand.Names(), Rate, RepairOptions.Default, stages);
         var frame = session.CreateFrame(0);
@@ -102,14 +122,95 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         events = [];
         for (var f = 0; f < Frames; f++)
         {
-            scene.Load(frame, f, SwapA, SwapB, Swapped(f));
+            scene.Load(frame, f, sourceOf, edit);
             session.Process(frame);
-            errors[f] = Math.Max(
-                (frame.Positions[SwapA] - scene.Truth[f][SwapA]).Length,
-                (frame.Positions[SwapB] - scene.Truth[f][SwapB]).Length);
+            foreach (var m in watched)
+            {
+                if (edit is not null && edit(f, m, Vec3.Zero) != Vec3.Zero)
+                {
+                    continue;
+                }
+                errors[f] = Math.Max(errors[f], (frame.Positions[m] - scene.Truth[f][m]).Length);
+            }
             events.AddRange(session.Events.ToArray());
         }
         return errors;
+    }
+
+    private static int WrongFrames(double[] errors, int from, int to)
+    {
+        var wrong = 0;
+        for (var f = from; f < to; f++)
+        {
+            wrong += errors[f] > 0.005 ? 1 : 0;
+        }
+        return wrong;
+    }
+
+    private static int SwappedSource(int f, int m) => !Swapped(f) ? m : m == SwapA ? SwapB : m == SwapB ? SwapA : m;
+
+    [Fact]
+    public void LastingSwap_WithOneSlotMissingForThreeFrames_KeepsTheLabels()
+    {
+        var scene = new FastHand(3);
+        // The slot labelled A (carrying B's marker) is not seen at frames 340 to 342.
+        Vec3 Edit(int f, int m, Vec3 p) => m == SwapA && f >= 340 && f <= 342 ? Vec3.Missing : p;
+        var errors = Run(scene, RepairStages.WithDonorFill([], FastHand.Markers, Rate), SwappedSource, Edit, [SwapA, SwapB], out var events);
+        Assert.Equal(0, WrongFrames(errors, 343, SwapStart + SwapFrames + 100));
+        Assert.Contains(events, e => e.Kind == RepairEventKind.SwapEnd && e.FrameNumber == SwapStart + SwapFrames && e.Marker == SwapA);
+    }
+
+    [Fact]
+    public void LastingSwap_AGlitchOrAMergeOnOneSlot_IsNotHandedToThePartner()
+    {
+        var scene = new FastHand(3);
+        // A 350 mm glitch on the slot labelled A at frame 340, and the slot labelled A on the other slot's point at
+        // frames 350 to 355 (a merge).
+        Vec3 Edit(int f, int m, Vec3 p) => m == SwapA && f == 340 ? p + new Vec3(0.25, 0.25, 0)
+            : m == SwapA && f >= 350 && f <= 355 ? scene.Measured[f][SwappedSource(f, SwapB)] : p;
+        var stages = RepairStages.WithDonorFill([], FastHand.Markers, Rate);
+        var session = new RepairSession(FastHand.Names(), Rate, RepairOptions.Default, stages);
+        var frame = session.CreateFrame(0);
+        var events = new List<RepairEvent>();
+        var wrong = 0;
+        for (var f = 0; f < Frames; f++)
+        {
+            scene.Load(frame, f, SwappedSource, Edit);
+            session.Process(frame);
+            events.AddRange(session.Events.ToArray());
+            if (f < SwapStart)
+            {
+                continue;
+            }
+            // The marker whose measurement sits in the slot labelled A (B, during the swap) never gets the glitch or the
+            // merged point as a measurement.
+            var errorB = (frame.Positions[SwapB] - scene.Truth[f][SwapB]).Length;
+            var heldOff = frame.Provenance[SwapB] is not (SampleProvenance.Measured or SampleProvenance.Corrected) || frame.SdMetres[SwapB] > 0.002;
+            Assert.True(errorB < 0.02 || heldOff, string.Create(CultureInfo.InvariantCulture, $"frame {f}: marker B {errorB * 1000:F0} mm off as {frame.Provenance[SwapB]}"));
+            if (f > 356 && f < SwapStart + SwapFrames + 100)
+            {
+                wrong += Math.Max((frame.Positions[SwapA] - scene.Truth[f][SwapA]).Length, errorB) > 0.005 ? 1 : 0;
+            }
+        }
+        Assert.Equal(0, wrong);
+        Assert.Contains(events, e => e.Kind == RepairEventKind.SwapEnd && e.FrameNumber == SwapStart + SwapFrames && e.Marker == SwapA);
+    }
+
+    [Fact]
+    public void TwoSwapsInOneRigidGroup_AtOnce_AreBothUndone()
+    {
+        var scene = new FastHand(3);
+        int Source(int f, int m) => !Swapped(f) ? m : m switch { 0 => 3, 3 => 0, 1 => 2, 2 => 1, _ => m };
+        int[] hand = [0, 1, 2, 3];
+        var withGeometry = Run(scene, RepairStages.WithDonorFill([], FastHand.Markers, Rate), Source, null, hand, out var events);
+        var filterAlone = Run(scene, [], Source, null, hand, out _);
+        var wrong = WrongFrames(withGeometry, SwapStart, SwapStart + SwapFrames + 100);
+        var wrongAlone = WrongFrames(filterAlone, SwapStart, SwapStart + SwapFrames + 100);
+        output.WriteLine(string.Create(CultureInfo.InvariantCulture, $"wrong frames: {wrong} with the geometry, {wrongAlone} with the filter alone"));
+        Assert.Contains(events, e => e.Kind == RepairEventKind.SwapStart && e.FrameNumber == SwapStart && e.Marker == 0 && e.OtherMarker == 3);
+        Assert.Contains(events, e => e.Kind == RepairEventKind.SwapStart && e.FrameNumber == SwapStart && e.Marker == 1 && e.OtherMarker == 2);
+        Assert.True(wrong <= wrongAlone, string.Create(CultureInfo.InvariantCulture, $"{wrong} wrong frames with the geometry, {wrongAlone} alone"));
+        Assert.Equal(0, wrong);
     }
 
     [Fact]
@@ -159,6 +260,8 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         return stages.OfType<DonorFillStage>().Single();
     }
 
+    private static readonly bool[] NoDoubt = new bool[FastHand.Markers];
+
     private static readonly MeasurementStatus[] AllMeasured = Enumerable.Repeat(MeasurementStatus.Accepted, FastHand.Markers).ToArray();
 
     [Fact]
@@ -168,12 +271,12 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         var judge = (ISwapGeometry)Learned(scene, 200);
         var f = 200;
         var raw = (Vec3[])scene.Measured[f].Clone();
-        Assert.Equal(-1, judge.Judge(SwapA, SwapB, raw, AllMeasured));
+        Assert.Equal(-1, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
         (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
-        Assert.Equal(1, judge.Judge(SwapA, SwapB, raw, AllMeasured));
+        Assert.Equal(1, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
         // A trunk marker and a hand marker: no steady partner in common, but each has its own steady partners.
         raw = (Vec3[])scene.Measured[f].Clone();
-        Assert.Equal(-1, judge.Judge(0, 4, raw, AllMeasured));
+        Assert.Equal(-1, judge.Judge(0, 4, raw, AllMeasured, NoDoubt));
     }
 
     [Fact]
@@ -189,9 +292,9 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         var scene = new FastHand(7, tetrahedron);
         var judge = (ISwapGeometry)Learned(scene, 200);
         var raw = (Vec3[])scene.Measured[200].Clone();
-        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured));
+        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
         (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
-        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured));
+        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
     }
 
     [Fact]
@@ -201,14 +304,14 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         var fresh = (ISwapGeometry)Learned(scene, 1);
         var raw = (Vec3[])scene.Measured[1].Clone();
         (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
-        Assert.Equal(0, fresh.Judge(SwapA, SwapB, raw, AllMeasured));
+        Assert.Equal(0, fresh.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
 
         var judge = (ISwapGeometry)Learned(scene, 200);
         raw = (Vec3[])scene.Measured[200].Clone();
         (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
         var none = Enumerable.Repeat(MeasurementStatus.Missing, FastHand.Markers).ToArray();
         none[SwapA] = none[SwapB] = MeasurementStatus.Accepted;
-        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, none));
+        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, none, NoDoubt));
     }
 
     [Theory]
