@@ -12,7 +12,8 @@ namespace MarkerRepair.NatNet.Tests.Transport;
 [Collection(LoopbackTestGroup.Name)]
 public sealed class ClientServerLoopbackTests
 {
-    private static readonly TimeSpan Patience = TimeSpan.FromSeconds(3);
+    // Only ever waited on for something that must happen (it returns as soon as it does): generous, for a loaded CI machine.
+    private static readonly TimeSpan Patience = TimeSpan.FromSeconds(10);
 
     [Fact]
     public void Unicast_ConnectServerInfoModelDefinitionsAndFrames_ArriveIntact()
@@ -164,15 +165,17 @@ public sealed class ClientServerLoopbackTests
     [Fact]
     public void KeepAlive_KeepsAClient_WhileASilentOneIsDropped()
     {
-        using var server = Loopback.Server(clientTimeout: TimeSpan.FromMilliseconds(700));
+        // Timeouts far above the keep-alive interval and a long wait for the drop: on a loaded CI machine (four test
+        // assemblies on two cores) the server's sweep timer and the client's keep-alive can both run late.
+        using var server = Loopback.Server(clientTimeout: TimeSpan.FromMilliseconds(1500));
         using var client = Loopback.Client(server, o => o with { KeepAliveInterval = TimeSpan.FromMilliseconds(200) });
         client.Start();
         using var silent = Loopback.RawSocket();
         Loopback.Send(silent, Loopback.VendorConnect(), server.CommandEndPoint);
         Wait.For(() => server.ClientCount == 2, Patience, "two clients registered");
         var silentEndPoint = (IPEndPoint)silent.LocalEndPoint!;
-        Wait.For(() => server.Statistics.ClientsDropped == 1, Patience, "the silent client dropped");
-        Thread.Sleep(800);
+        Wait.For(() => server.Statistics.ClientsDropped == 1, TimeSpan.FromSeconds(20), "the silent client dropped");
+        Thread.Sleep(1600);
         var remaining = Assert.Single(server.Clients);
         Assert.Equal(client.LocalCommandEndPoint, remaining.EndPoint);
         Assert.NotEqual(silentEndPoint, remaining.EndPoint);

@@ -10,7 +10,8 @@ namespace MarkerRepair.NatNet.Tests.Transport;
 [Collection(LoopbackTestGroup.Name)]
 public sealed class RelayLoopbackTests
 {
-    private static readonly TimeSpan Patience = TimeSpan.FromSeconds(3);
+    // Only ever waited on for something that must happen (it returns as soon as it does): generous, for a loaded CI machine.
+    private static readonly TimeSpan Patience = TimeSpan.FromSeconds(10);
 
     /// <summary>Marks every labeled marker model-solved and moves it 1 m up: a visible "repair".</summary>
     private sealed class LiftProcessor : IFrameProcessor
