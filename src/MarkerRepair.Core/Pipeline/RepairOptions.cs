@@ -156,9 +156,9 @@ public sealed record RepairOptions
     /// Mahalanobis distances to the two predictions stay below this many times the source labels' own (no gate
     /// and no jump test: in fast motion those stop telling a lasting swap from motion). At a real swap's end the
     /// source's labels fit several times better and it ends at once; the ratio carries a swap through the frames
-    /// of fast motion where both fits are poor (measured on the tennis serve, three seeds, before the geometry
-    /// judge was added: with 1 a third of its swaps ended early and then kept the wrong labels, 22.6 mm RMSE; with
-    /// 2, 1.6 mm). Only with a stage that knows the geometry beside the filter (the donor fill, in every session
+    /// of fast motion where both fits are poor (on a development build before the geometry judge was added,
+    /// <c>evaluate --scenario swap --gaps 6</c> on the tennis serve, seeds 1 to 3: with 1 a third of its swaps
+    /// ended early and then kept the wrong labels, 22.6 mm RMSE; with 2, 1.6 mm). Only with a stage that knows the geometry beside the filter (the donor fill, in every session
     /// <see cref="RepairStages"/> builds for up to <see cref="RepairStages.MaxDonorFillMarkers"/> markers); the
     /// filter alone judges every frame afresh. Default 2.
     /// </summary>

@@ -661,11 +661,8 @@ public sealed class RepairSession
             }
             if (Merged(i, j))
             {
-                // Both measurements on one spot (a merge, a ghost): neither says which marker it is; the swap is kept
-                // and both are held off for this frame.
-                Keep(i, j);
-                ctx.StatusArray[i] = MeasurementStatus.Rejected;
-                ctx.StatusArray[j] = MeasurementStatus.Rejected;
+                // Both measurements on one spot (a merge, a ghost): neither says which marker it is.
+                HoldOff(i, j);
                 continue;
             }
             // Each exchanged measurement on its own: one outside its new marker's gate that fits it no better than the
@@ -686,9 +683,7 @@ public sealed class RepairSession
             }
             else
             {
-                Keep(i, j);
-                ctx.StatusArray[i] = MeasurementStatus.Rejected;
-                ctx.StatusArray[j] = MeasurementStatus.Rejected;
+                HoldOff(i, j);
             }
         }
     }
@@ -762,13 +757,19 @@ public sealed class RepairSession
         _newPartner[j] = i;
     }
 
+    /// <summary>The swap goes on, and neither measurement is trusted this frame.</summary>
+    private void HoldOff(int i, int j)
+    {
+        Keep(i, j);
+        _ctx.StatusArray[i] = MeasurementStatus.Rejected;
+        _ctx.StatusArray[j] = MeasurementStatus.Rejected;
+    }
+
     /// <summary>Two measurements on one spot, while the predictions are apart: a merge or a ghost. In a swap that goes on
     /// through fast motion the predictions stray too far for the test of a swap's start (<see cref="Distinct"/>).</summary>
     private bool Merged(int i, int j)
     {
-        var ctx = _ctx;
-        var measured = (ctx.Raw[i] - ctx.Raw[j]).Length;
-        var predicted = (ctx.PredictedPosition[i] - ctx.PredictedPosition[j]).Length;
+        var (measured, predicted) = Separations(i, j);
         return measured < 0.25 * predicted;
     }
 
@@ -776,10 +777,15 @@ public sealed class RepairSession
     /// two measurements on one spot (a ghost, a merge, a glitch on a neighbour) are no swap.</summary>
     private bool Distinct(int i, int j)
     {
-        var ctx = _ctx;
-        var measured = (ctx.Raw[i] - ctx.Raw[j]).Length;
-        var predicted = (ctx.PredictedPosition[i] - ctx.PredictedPosition[j]).Length;
+        var (measured, predicted) = Separations(i, j);
         return measured >= 0.5 * predicted && measured <= 2.0 * predicted;
+    }
+
+    /// <summary>How far apart markers <paramref name="i"/> and <paramref name="j"/> are measured and predicted, metres.</summary>
+    private (double Measured, double Predicted) Separations(int i, int j)
+    {
+        var ctx = _ctx;
+        return ((ctx.Raw[i] - ctx.Raw[j]).Length, (ctx.PredictedPosition[i] - ctx.PredictedPosition[j]).Length);
     }
 
     /// <summary>A filter started (or restarted) in the previous frame has a velocity from its start alone: too new
@@ -795,8 +801,7 @@ public sealed class RepairSession
         (ctx.Raw[i], ctx.Raw[j]) = (ctx.Raw[j], ctx.Raw[i]);
         ctx.StatusArray[i] = MeasurementStatus.Swapped;
         ctx.StatusArray[j] = MeasurementStatus.Swapped;
-        _newPartner[i] = j;
-        _newPartner[j] = i;
+        Keep(i, j);
         _runs.Clear(i);
         _runs.Clear(j);
     }
