@@ -57,6 +57,31 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
+    public void TennisServe_RepairedAsRecorded_PassesTheRacketArmsSuddenAccelerations_WhereItsPartnersBackThem()
+    {
+        // Repaired as it is, the serve's own glitches (RELB, RUPA and RFRM at frames 190 to 199 at 5 to 10 m/s, LWRA at
+        // 400) are replaced. Three sudden accelerations of the racket arm fail the filter's jump test but keep their
+        // distances to the markers that move with them: RWRA at 200 and 745, RELB at 570. Without the geometry's verdict
+        // they were replaced too (18 samples instead of 15).
+        using var dir = new TempDir();
+        var report = dir.File("report.json");
+        var (exit, _, error) = CliRunner.Run("repair", SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"),
+            "-o", dir.File("repaired.c3d"), "--report", report);
+        Assert.True(exit == 0, error);
+        using var doc = JsonDocument.Parse(File.ReadAllText(report));
+        var root = doc.RootElement;
+        var corrected = root.GetProperty("totals").GetProperty("corrected").GetInt32();
+        Assert.True(corrected <= 15, $"{corrected} samples of the serve as recorded replaced");
+        var acquitted = root.GetProperty("events").EnumerateArray()
+            .Where(e => e.GetProperty("kind").GetString() == "jump-acquitted")
+            .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
+            .ToList();
+        Assert.Contains(("Derrick:RWRA", 200), acquitted);
+        Assert.Contains(("Derrick:RELB", 570), acquitted);
+        Assert.Contains(("Derrick:RWRA", 745), acquitted);
+    }
+
+    [Fact]
     public void SyntheticWalk_Realtime_BridgesTwoSecondGaps_SpikesAndSwaps()
     {
         var s = Synthetic.Value;

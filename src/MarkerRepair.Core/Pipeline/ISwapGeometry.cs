@@ -4,8 +4,8 @@ namespace MarkerRepair.Core.Pipeline;
 
 /// <summary>
 /// A stage that knows which distances between markers stay constant, asked by the session about the two markers
-/// of a possible swap: before it exchanges their measurements, while it keeps exchanging them, and when the filters
-/// cannot tell. In a symmetric group an exchange keeps every distance, so the judge must be able to say that it
+/// of a possible swap (before it exchanges their measurements, while it keeps exchanging them, and when the filters
+/// cannot tell), and about a measurement the jump test would reject. In a symmetric group an exchange keeps every distance, so the judge must be able to say that it
 /// cannot tell; and its statistics soon learn from an exchange that went unnoticed, so it decides within frames.
 /// </summary>
 internal interface ISwapGeometry
@@ -18,4 +18,13 @@ internal interface ISwapGeometry
     /// partners marked <paramref name="doubtful"/> (in a swap, or failing the jump test, this frame) are no evidence.
     /// </summary>
     int Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful);
+
+    /// <summary>
+    /// Which of two positions of marker <paramref name="i"/> (metres), its measurement <paramref name="measured"/> or the
+    /// filter's <paramref name="predicted"/> one, its partners' distances in this frame back, by the rule of
+    /// <see cref="Judge"/>: negative for the prediction, positive for the measurement, zero when the geometry cannot tell.
+    /// The jump test asks it before it rejects a measurement: a sudden acceleration that the constant-velocity
+    /// prediction missed keeps the marker where its partners place it, and the prediction is what is wrong.
+    /// </summary>
+    int Prefer(int i, Vec3 measured, Vec3 predicted, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful);
 }

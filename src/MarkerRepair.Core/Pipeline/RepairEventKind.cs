@@ -43,4 +43,9 @@ public enum RepairEventKind : byte
 
     /// <summary>A later stage (rigid body, skeleton) rejected a measurement the filter had accepted.</summary>
     StageRejected,
+
+    /// <summary>A measurement that failed the jump test was accepted because the distances to the marker's steadiest
+    /// partners in this frame back it and refute the prediction (a sudden acceleration the filter missed); the filter
+    /// restarts on it.</summary>
+    JumpAcquitted,
 }

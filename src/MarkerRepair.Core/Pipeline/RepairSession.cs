@@ -68,6 +68,7 @@ public sealed class RepairSession
     private readonly long[] _filterStartTick;
     private readonly int[] _flagged;
     private readonly int[] _inGateJumps;
+    private readonly bool[] _restartedFromFill;
     private readonly bool[] _doubtful;
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
@@ -157,6 +158,7 @@ public sealed class RepairSession
         _filterStartTick = new long[_n];
         _flagged = new int[_n];
         _inGateJumps = new int[_n];
+        _restartedFromFill = new bool[_n];
         _doubtful = new bool[_n];
         _ownD2 = new double[_n];
         _gateExtra = new double[_n];
@@ -292,6 +294,7 @@ public sealed class RepairSession
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
         Array.Clear(_fedSinceMeasured);
+        Array.Clear(_restartedFromFill);
         Array.Clear(_nisCount);
         Array.Clear(_nisMean);
         _gapCalibration.ClearAll();
@@ -453,7 +456,22 @@ public sealed class RepairSession
                 _runs.Clear(i);
                 _reinit[i] = true;
                 _reinitVelocity[i] = ctx.PredictedVelocity[i];
+                _restartedFromFill[i] = true;
                 continue;
+            }
+            if (_restartedFromFill[i])
+            {
+                // The second measurement after such a restart: the filter's velocity is still the fill's, which
+                // lags a fast limb, so it cannot judge this one either. The track restarts on the two measurements.
+                _restartedFromFill[i] = false;
+                var span = ctx.TimeSeconds - _lastAcceptedTime[i];
+                if (_measuredLast[i] && span > 0)
+                {
+                    _runs.Clear(i);
+                    _reinit[i] = true;
+                    _reinitVelocity[i] = (ctx.Raw[i] - _anchorPosition[i]) / span;
+                    continue;
+                }
             }
             var turn = speedFraction * dt;
             _gateExtra[i] = turn * turn * ctx.PredictedVelocity[i].LengthSquared;
@@ -494,17 +512,24 @@ public sealed class RepairSession
 
         for (var k = 0; k < flaggedCount; k++)
         {
+            // Outside the gate but within the floor or delta: accepted below, as good evidence for the geometry as any.
+            var i = _flagged[k];
+            _doubtful[i] = _newPartner[i] >= 0 || FailsJumpTest(i, delta2, floor2);
+        }
+        for (var k = 0; k < flaggedCount; k++)
+        {
             var i = _flagged[k];
             if (_newPartner[i] >= 0)
             {
                 continue;
             }
-            var z = ctx.Raw[i];
-            var last = _lastOutput[i];
-            // The paper's |x_t - x_{t-1}| > delta, the innovation gate (failed, or it would not be here) and the floor.
-            var moved = !last.IsValid || (z - last).LengthSquared > delta2;
-            if (moved && (z - ctx.PredictedPosition[i]).LengthSquared > floor2)
+            if (FailsJumpTest(i, delta2, floor2))
             {
+                if (_runs.RunLength(i) == 0 && GeometryPrefers(i) > 0)
+                {
+                    Acquit(i);
+                    continue;
+                }
                 JudgeRejected(i);
                 continue;
             }
@@ -877,6 +902,38 @@ public sealed class RepairSession
         _reinit[i] = true;
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
+    }
+
+    /// <summary>The paper's <c>|x_t - x_{t-1}| &gt; delta</c> and the floor, for a marker that failed its gate.</summary>
+    private bool FailsJumpTest(int i, double delta2, double floor2)
+    {
+        var ctx = _ctx;
+        var z = ctx.Raw[i];
+        var last = _lastOutput[i];
+        var moved = !last.IsValid || (z - last).LengthSquared > delta2;
+        return moved && (z - ctx.PredictedPosition[i]).LengthSquared > floor2;
+    }
+
+    /// <summary>The geometry's verdict (<see cref="ISwapGeometry.Prefer"/>) between marker <paramref name="i"/>'s
+    /// measurement and its prediction; 0 without a geometry stage.</summary>
+    private int GeometryPrefers(int i)
+    {
+        var ctx = _ctx;
+        return _swapGeometry is null || !ctx.PredictedPosition[i].IsValid
+            ? 0
+            : _swapGeometry.Prefer(i, ctx.Raw[i], ctx.PredictedPosition[i], ctx.Raw, ctx.StatusArray, _doubtful);
+    }
+
+    /// <summary>Accepts a measurement the jump test failed but the geometry backs: the filter restarts on it, with
+    /// the velocity from the last accepted measurement (or the prediction's, after a gap).</summary>
+    private void Acquit(int i)
+    {
+        var ctx = _ctx;
+        ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
+        var span = ctx.TimeSeconds - _lastAcceptedTime[i];
+        ctx.ConfirmedMotion[i] = true;
+        _reinit[i] = true;
+        _reinitVelocity[i] = _measuredLast[i] && span > 0 ? (ctx.Raw[i] - _anchorPosition[i]) / span : ctx.PredictedVelocity[i];
     }
 
     /// <summary>

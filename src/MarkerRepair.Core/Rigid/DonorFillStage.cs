@@ -313,6 +313,28 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         return verdict;
     }
 
+    /// <inheritdoc />
+    int ISwapGeometry.Prefer(int i, Vec3 measured, Vec3 predicted, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful)
+    {
+        var own = 0.0;
+        var other = 0.0;
+        var partners = 0;
+        Score(i, measured, predicted, i, raw, status, doubtful, ref own, ref other, ref partners);
+        if (partners < PreferPartners)
+        {
+            return 0;
+        }
+        if (SwapJudgeRatio * own <= other && other >= SwapJudgeMinError * partners)
+        {
+            return 1;
+        }
+        return SwapJudgeRatio * other <= own && own >= SwapJudgeMinError * partners ? -1 : 0;
+    }
+
+    /// <summary>Fewest partners for a verdict between a marker's measurement and its prediction: a single marker has
+    /// no second marker's partners to add.</summary>
+    internal const int PreferPartners = 3;
+
     /// <summary>Adds, over marker <paramref name="i"/>'s best-ranked partners measured in this frame (the lowest
     /// spread of their distance to it), the squared normalised distance errors (capped) of the source's position
     /// <paramref name="source"/> and of the exchanged one.</summary>

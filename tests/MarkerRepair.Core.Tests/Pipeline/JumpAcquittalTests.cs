@@ -1,0 +1,155 @@
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Core.Rigid;
+using MarkerRepair.Core.Tests.Rigid;
+
+namespace MarkerRepair.Core.Tests.Pipeline;
+
+/// <summary>
+/// A sudden acceleration that the constant-velocity prediction misses fails the paper's jump test, though nothing is
+/// wrong with the measurement. With the donor fill's pair statistics beside the filter, the distances to the marker's
+/// steadiest partners decide (<see cref="ISwapGeometry.Prefer"/>): when they back the measurement and refute the
+/// prediction it passes through unchanged (on the real tennis serve: see the CLI's real-take tests). A spike, which
+/// those distances refute, is still rejected.
+/// </summary>
+public sealed class JumpAcquittalTests
+{
+    private const double Rate = 50;
+    private const int Frames = 400;
+    private const int Tip = 0;
+
+    /// <summary>A rigid "forearm" turning about a vertical axis through an elbow: a tip marker 0.35 m out (0) and
+    /// three markers within 25 mm of the elbow (1..3); and three markers of a "trunk" that moves on its own (4..6).
+    /// The forearm swings 0.3 rad at 0.7 Hz. Metres; measured = truth plus 0.3 mm noise.</summary>
+    private sealed class Forearm
+    {
+        public const int Markers = 7;
+
+        private static readonly Vec3[] ArmOffsets =
+        [
+            new(0.35, 0, 0), new(0.02, 0, 0.01), new(0, 0.02, -0.01), new(-0.01, -0.005, 0.02),
+        ];
+
+        public Forearm(int seed)
+        {
+            var rng = new Random(seed);
+            Truth = new Vec3[Frames][];
+            Measured = new Vec3[Frames][];
+            var elbow = new Vec3(0.3, 1.1, 0.1);
+            for (var f = 0; f < Frames; f++)
+            {
+                var t = f / Rate;
+                var rotation = Quat.FromAxisAngle(new Vec3(0, 1, 0), 0.3 * Math.Sin(2 * Math.PI * 0.7 * t));
+                var pose = new RigidTransform(rotation, elbow);
+                var truth = new Vec3[Markers];
+                for (var m = 0; m < ArmOffsets.Length; m++)
+                {
+                    truth[m] = pose.Apply(ArmOffsets[m]);
+                }
+                for (var k = 0; k < 3; k++)
+                {
+                    truth[4 + k] = new Vec3(-0.1 + (0.08 * k), 1.2 + (0.1 * k), -0.1)
+                        + new Vec3(0.04 * Math.Sin((0.9 + k) * t), 0.03 * Math.Sin(0.6 * t), 0.04 * Math.Cos((0.8 + k) * t));
+                }
+                Truth[f] = truth;
+                var measured = new Vec3[Markers];
+                for (var m = 0; m < Markers; m++)
+                {
+                    measured[m] = truth[m] + RandomGeometry.Gaussian(rng, 0.0003);
+                }
+                Measured[f] = measured;
+            }
+        }
+
+        public Vec3[][] Truth { get; }
+
+        public Vec3[][] Measured { get; }
+
+        public static string[] Names() => ["TIP", "E1", "E2", "E3", "T4", "T5", "T6"];
+    }
+
+    /// <summary>Runs the scene (the tip displaced by <paramref name="spike"/> over <paramref name="spikeFrames"/>);
+    /// per frame the tip's output, and the events.</summary>
+    private static Vec3[] Run(Forearm scene, IReadOnlyList<IFrameStage> stages, Vec3 spike, Range spikeFrames, int frames, out List<RepairEvent> events)
+    {
+        var session = new RepairSession(Forearm.Names(), Rate, RepairOptions.Default, stages);
+        var frame = session.CreateFrame(0);
+        var tip = new Vec3[Frames];
+        events = [];
+        var (from, length) = spikeFrames.GetOffsetAndLength(Frames);
+        for (var f = 0; f < frames; f++)
+        {
+            frame.FrameNumber = f;
+            frame.TimestampSeconds = f / Rate;
+            for (var m = 0; m < Forearm.Markers; m++)
+            {
+                var p = scene.Measured[f][m];
+                frame.SetMeasured(m, m == Tip && f >= from && f < from + length ? p + spike : p, float.NaN);
+            }
+            session.Process(frame);
+            tip[f] = frame.Positions[Tip];
+            events.AddRange(session.Events.ToArray());
+        }
+        return tip;
+    }
+
+    /// <summary>The donor fill after <paramref name="frames"/> frames of the scene.</summary>
+    private static DonorFillStage Learned(Forearm scene, int frames)
+    {
+        var stages = RepairStages.WithDonorFill([], Forearm.Markers, Rate);
+        Run(scene, stages, Vec3.Zero, 0..0, frames, out _);
+        return stages.OfType<DonorFillStage>().Single();
+    }
+
+    private static readonly bool[] NoDoubt = new bool[Forearm.Markers];
+
+    private static readonly MeasurementStatus[] AllMeasured = Enumerable.Repeat(MeasurementStatus.Accepted, Forearm.Markers).ToArray();
+
+    [Fact]
+    public void Prefer_BacksTheMeasurement_WhenThePredictionBreaksTheDistances_AndThePrediction_ForASpike()
+    {
+        var scene = new Forearm(5);
+        var geometry = (ISwapGeometry)Learned(scene, 200);
+        var f = 200;
+        var raw = (Vec3[])scene.Measured[f].Clone();
+        // 60 mm along the forearm: 60 mm off every distance to the elbow markers.
+        var along = (raw[Tip] - raw[1]).Normalized() * 0.06;
+        Assert.Equal(1, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, AllMeasured, NoDoubt));
+        Assert.Equal(-1, geometry.Prefer(Tip, raw[Tip] + along, raw[Tip], raw, AllMeasured, NoDoubt));
+        // Both fit: no verdict (the filter's own test stands).
+        Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + new Vec3(0, 0.001, 0), raw, AllMeasured, NoDoubt));
+    }
+
+    [Fact]
+    public void Prefer_CannotTell_WithoutStatistics_OrWithItsPartnersInDoubt()
+    {
+        var scene = new Forearm(7);
+        var raw = (Vec3[])scene.Measured[200].Clone();
+        var along = (raw[Tip] - raw[1]).Normalized() * 0.06;
+        Assert.Equal(0, ((ISwapGeometry)Learned(scene, 1)).Prefer(Tip, raw[Tip], raw[Tip] + along, raw, AllMeasured, NoDoubt));
+
+        var geometry = (ISwapGeometry)Learned(scene, 200);
+        var doubt = new bool[Forearm.Markers];
+        doubt[1] = doubt[2] = doubt[3] = doubt[4] = true;
+        // Four of the six partners in doubt (failing the jump test, or in a swap): two are too few for a verdict.
+        Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, AllMeasured, doubt));
+        var missing = (MeasurementStatus[])AllMeasured.Clone();
+        missing[1] = missing[2] = missing[3] = missing[5] = MeasurementStatus.Missing;
+        Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, missing, NoDoubt));
+    }
+
+    [Fact]
+    public void Spike_TheDistancesRefute_IsStillRejected()
+    {
+        var scene = new Forearm(6);
+        // 60 mm along the forearm: every distance to the elbow markers is about 60 mm off.
+        var spike = (scene.Measured[200][Tip] - scene.Measured[200][1]).Normalized() * 0.06;
+        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..204, Frames, out var events);
+        Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.Marker == Tip && e.FrameNumber == 200);
+        Assert.DoesNotContain(events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == Tip);
+        for (var f = 200; f < 204; f++)
+        {
+            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < 0.02, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
+        }
+    }
+}
