@@ -69,6 +69,7 @@ public sealed class RepairSession
     private readonly int[] _flagged;
     private readonly int[] _inGateJumps;
     private readonly bool[] _restartedFromFill;
+    private readonly double[] _runDeviation;
     private readonly bool[] _doubtful;
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
@@ -159,6 +160,7 @@ public sealed class RepairSession
         _flagged = new int[_n];
         _inGateJumps = new int[_n];
         _restartedFromFill = new bool[_n];
+        _runDeviation = new double[_n];
         _doubtful = new bool[_n];
         _ownD2 = new double[_n];
         _gateExtra = new double[_n];
@@ -882,6 +884,7 @@ public sealed class RepairSession
             _suspectValid[i] = false;
             return;
         }
+        var deviation = (z - ctx.PredictedPosition[i]).Length;
         if (_runs.RunLength(i) == 0)
         {
             var afterGap = !_measuredLast[i];
@@ -889,8 +892,19 @@ public sealed class RepairSession
             _runs.Start(i, _anchorPosition[i], anchorVelocity, _lastAcceptedTime[i], afterGap, t, z);
             ctx.StatusArray[i] = MeasurementStatus.Rejected;
             ctx.AddEvent(RepairEventKind.Jump, i);
+            _runDeviation[i] = deviation;
             return;
         }
+        if (deviation < SpikeEndRatio * _runDeviation[i] && GeometryPrefers(i) >= 0)
+        {
+            // Back to within half the spike's distance of the prediction, in one frame (the run's own track, which a
+            // spike's end breaks, allows 120 mm a frame at 50 Hz and would keep rejecting the real marker until the
+            // step is accepted): the spike is over, unless the partners back the prediction against it.
+            ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+            _runs.Clear(i);
+            return;
+        }
+        _runDeviation[i] = deviation;
         var decision = _runs.Add(i, t, z, Math.Sqrt(_acceleration.Variance(i)));
         if (decision == ReacquireDecision.Reject)
         {
@@ -903,6 +917,10 @@ public sealed class RepairSession
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
     }
+
+    /// <summary>A run of rejections ends when a measurement lies this many times closer to the prediction than the
+    /// run's previous one did: the spike is over and the marker is back.</summary>
+    private const double SpikeEndRatio = 0.5;
 
     /// <summary>The paper's <c>|x_t - x_{t-1}| &gt; delta</c> and the floor, for a marker that failed its gate.</summary>
     private bool FailsJumpTest(int i, double delta2, double floor2)

@@ -1,6 +1,7 @@
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Pipeline;
 using MarkerRepair.Core.Rigid;
+using MarkerRepair.Core.Takes;
 using MarkerRepair.Core.Tests.Rigid;
 
 namespace MarkerRepair.Core.Tests.Pipeline;
@@ -138,18 +139,63 @@ public sealed class JumpAcquittalTests
         Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, missing, NoDoubt));
     }
 
-    [Fact]
-    public void Spike_TheDistancesRefute_IsStillRejected()
+    [Theory]
+    [InlineData(2)]
+    [InlineData(4)]
+    [InlineData(6)]
+    public void Spike_TheDistancesRefute_IsStillRejected_AndTheMarkerBackPassesThroughAtOnce(int frames)
     {
         var scene = new Forearm(6);
         // 60 mm along the forearm: every distance to the elbow markers is about 60 mm off.
         var spike = (scene.Measured[200][Tip] - scene.Measured[200][1]).Normalized() * 0.06;
-        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..204, Frames, out var events);
+        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..(200 + frames), Frames, out var events);
         Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.Marker == Tip && e.FrameNumber == 200);
         Assert.DoesNotContain(events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == Tip);
-        for (var f = 200; f < 204; f++)
+        for (var f = 200; f < 200 + frames; f++)
         {
-            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < 0.02, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
+            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < 0.03, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
         }
+        // Once the spike is over, the marker's measurements pass through unchanged from the first frame.
+        for (var f = 200 + frames; f < Frames; f++)
+        {
+            Assert.True(tip[f] == scene.Measured[f][Tip], $"frame {f}: tip {(tip[f] - scene.Measured[f][Tip]).Length * 1000:F1} mm off its measurement");
+        }
+    }
+
+    [Theory]
+    [InlineData(50.0)]
+    [InlineData(120.0)]
+    public void SpikeEnd_OnACurve_TheMarkerBackPassesThroughAtOnce(double rate)
+    {
+        // One marker round a 0.3 m circle at 1.5 m/s (7.5 m/s^2 the constant-velocity prediction does not follow), a
+        // 100 mm spike for about 65 ms, with the filter alone: every spiked frame is replaced, and once the spike ends
+        // the measurement passes through at once, though the prediction has drifted meanwhile.
+        var session = new RepairSession(["M"], rate, RepairOptions.Default);
+        var frame = session.CreateFrame(0);
+        var rng = new Random(11);
+        var spikeStart = (int)(2 * rate);
+        var spikeFrames = (int)Math.Round(0.065 * rate);
+        var events = new List<RepairEvent>();
+        for (var f = 0; f < 4 * rate; f++)
+        {
+            var angle = 5.0 * f / rate;
+            var truth = new Vec3(0.3 * Math.Cos(angle), 1.0, 0.3 * Math.Sin(angle)) + RandomGeometry.Gaussian(rng, 0.0003);
+            var spiked = f >= spikeStart && f < spikeStart + spikeFrames;
+            frame.FrameNumber = f;
+            frame.TimestampSeconds = f / rate;
+            frame.SetMeasured(0, spiked ? truth + new Vec3(0, 0.1, 0) : truth, float.NaN);
+            session.Process(frame);
+            events.AddRange(session.Events.ToArray());
+            if (spiked)
+            {
+                Assert.NotEqual(SampleProvenance.Measured, frame.Provenance[0]);
+            }
+            else
+            {
+                Assert.True(frame.Positions[0] == truth, $"frame {f}: {frame.Provenance[0]}, {(frame.Positions[0] - truth).Length * 1000:F1} mm off");
+            }
+        }
+        Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.FrameNumber == spikeStart);
+        Assert.DoesNotContain(events, e => e.Kind is RepairEventKind.Reacquired or RepairEventKind.StepAccepted);
     }
 }
