@@ -516,7 +516,7 @@ public sealed class RepairSession
         {
             // Outside the gate but within the floor or delta: accepted below, as good evidence for the geometry as any.
             var i = _flagged[k];
-            _doubtful[i] = _newPartner[i] >= 0 || FailsJumpTest(i, delta2, floor2);
+            _doubtful[i] = _newPartner[i] >= 0 || WouldBeJump(i, delta2, floor2);
         }
         for (var k = 0; k < flaggedCount; k++)
         {
@@ -525,7 +525,7 @@ public sealed class RepairSession
             {
                 continue;
             }
-            if (FailsJumpTest(i, delta2, floor2))
+            if (WouldBeJump(i, delta2, floor2))
             {
                 if (_runs.RunLength(i) == 0 && GeometryPrefers(i) > 0)
                 {
@@ -921,16 +921,6 @@ public sealed class RepairSession
     /// <summary>A run of rejections ends when a measurement lies this many times closer to the prediction than the
     /// run's previous one did: the spike is over and the marker is back.</summary>
     private const double SpikeEndRatio = 0.5;
-
-    /// <summary>The paper's <c>|x_t - x_{t-1}| &gt; delta</c> and the floor, for a marker that failed its gate.</summary>
-    private bool FailsJumpTest(int i, double delta2, double floor2)
-    {
-        var ctx = _ctx;
-        var z = ctx.Raw[i];
-        var last = _lastOutput[i];
-        var moved = !last.IsValid || (z - last).LengthSquared > delta2;
-        return moved && (z - ctx.PredictedPosition[i]).LengthSquared > floor2;
-    }
 
     /// <summary>The geometry's verdict (<see cref="ISwapGeometry.Prefer"/>) between marker <paramref name="i"/>'s
     /// measurement and its prediction; 0 without a geometry stage.</summary>
