@@ -82,6 +82,17 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
+    public void TennisServe_Seed3_UndoesTheWristPairsSwaps_WhichOnlyTheirSideTells()
+    {
+        // With seed 3 two swaps exchange RWRA and RWRB, the wrist markers either side of the forearm: mirror images, so
+        // no distance tells their labels apart. The first starts at 3 m/s inside both gates and is missed; the session
+        // must not then "undo" it where it ends (that took the labels for 209 frames, 28.6 mm RMSE over the swaps):
+        // the side the pair sits on between two markers rigid with it vetoes that exchange.
+        var seed3 = Evaluate(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"), "6,12,25,50,100", seed: 3);
+        Assert.True(seed3[("swap", 0, "realtime")].Rmse < 10, Describe(seed3, "swap", 0));
+    }
+
+    [Fact]
     public void SyntheticWalk_Realtime_BridgesTwoSecondGaps_SpikesAndSwaps()
     {
         var s = Synthetic.Value;
@@ -101,9 +112,10 @@ public sealed class RealTakeAccuracyTests
         Assert.Equal(0, s[("changed", -1, "realtime")].Rmse);
     }
 
-    private static Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> Evaluate(string take, string gaps)
+    private static Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> Evaluate(string take, string gaps, int seed = 1)
     {
-        var (exit, output, error) = CliRunner.Run("evaluate", take, "--gaps", gaps, "--mode", "realtime", "--json");
+        var (exit, output, error) = CliRunner.Run("evaluate", take, "--gaps", gaps, "--mode", "realtime", "--json",
+            "--seed", seed.ToString(CultureInfo.InvariantCulture));
         Assert.True(exit == 0, error);
         using var doc = JsonDocument.Parse(output);
         var rows = new Dictionary<(string, int, string), (double, double)>();

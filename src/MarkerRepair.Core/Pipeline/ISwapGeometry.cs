@@ -13,7 +13,9 @@ internal interface ISwapGeometry
     /// <summary>
     /// Which labelling of markers <paramref name="i"/> and <paramref name="j"/> their partners' distances in this frame
     /// back: negative when the source's labels agree with them and the exchanged ones clearly do not, positive for the
-    /// reverse, zero when the geometry cannot tell (a symmetric group, too few partners, both or neither fit).
+    /// reverse. When the distances tie (a mirror-symmetric pair), the side the two markers sit on among two partners
+    /// rigid with both decides. Zero when the geometry cannot tell (a flat symmetric group, too few partners, both or
+    /// neither fit).
     /// <paramref name="raw"/> holds the source's measurements (metres) and <paramref name="status"/> which of them are measured;
     /// partners marked <paramref name="doubtful"/> (in a swap, or failing the jump test, this frame) are no evidence.
     /// </summary>

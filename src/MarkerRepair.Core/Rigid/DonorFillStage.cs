@@ -42,6 +42,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private readonly int _k;
     private readonly DonorFillOptions _options;
     private readonly PairDistanceStats _pairs;
+    private readonly PairChirality _chirality;
+    private readonly bool[] _clean;
     private readonly bool[] _trusted;
     private readonly Vec3[] _ring;
     private readonly long[] _lastTrustedTick;
@@ -91,6 +93,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _k = _options.Donors;
         _shadowEvery = (int)Math.Clamp(Math.Round(frameRateHz / _options.ShadowRateHz), 2, int.MaxValue / 2);
         _pairs = new PairDistanceStats(markerCount, frameRateHz, _options.WindowSeconds, _options.PairSampleRateHz);
+        _chirality = new PairChirality(markerCount, _pairs, frameRateHz);
+        _clean = new bool[_n];
         _trusted = new bool[_n];
         _ring = new Vec3[RingFrames * _n];
         _lastTrustedTick = new long[_n];
@@ -199,6 +203,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         {
             var trusted = RigidBodyStage.IsAccepted(status[i]) && raw[i].IsValid;
             _trusted[i] = trusted;
+            _clean[i] = trusted && status[i] == MeasurementStatus.Accepted;
             _ring[row + i] = trusted ? raw[i] : Vec3.Missing;
         }
         var measurementVariance = context.MeasurementSdMetres * context.MeasurementSdMetres;
@@ -228,6 +233,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         }
         EvaluateShadows(raw, measurementVariance);
         _pairs.Update(raw, _trusted);
+        var previous = (int)((_tick + RingFrames - 1) % RingFrames) * n;
+        _chirality.Update(raw, _clean, _tick > 0 ? _ring.AsSpan(previous, n) : default);
         _tick++;
     }
 
@@ -235,6 +242,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     public void Reset()
     {
         _pairs.Reset();
+        _chirality.Reset();
         Array.Clear(_trusted);
         Array.Fill(_ring, Vec3.Missing);
         Array.Fill(_lastTrustedTick, -1L);
@@ -310,7 +318,9 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
                 verdict = 1;
             }
         }
-        return verdict;
+        // The distances cannot tell a mirror-symmetric pair's labellings apart (the two wrist markers either side of the
+        // forearm); the side each marker sits on can.
+        return verdict != 0 ? verdict : _chirality.Judge(i, j, raw, status, doubtful);
     }
 
     /// <inheritdoc />

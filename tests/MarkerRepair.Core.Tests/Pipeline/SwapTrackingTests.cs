@@ -280,9 +280,10 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
     }
 
     [Fact]
-    public void Judge_CannotTell_InASymmetricGroup()
+    public void Judge_TellsAMirrorImageByItsSide_ButNotAFlatSymmetricGroup()
     {
-        // A regular tetrahedron of 100 mm edges: exchanging any two of its markers keeps every distance.
+        // A regular tetrahedron of 100 mm edges: exchanging any two of its markers keeps every distance, but turns the
+        // group into its mirror image, which the sign of its volume shows.
         var edge = 0.1;
         Vec3[] tetrahedron =
         [
@@ -292,6 +293,20 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         var scene = new FastHand(7, tetrahedron);
         var judge = (ISwapGeometry)Learned(scene, 200);
         var raw = (Vec3[])scene.Measured[200].Clone();
+        Assert.Equal(-1, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
+        (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
+        Assert.Equal(1, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
+        // A partner the side is judged by in doubt: no verdict.
+        var doubt = new bool[FastHand.Markers];
+        doubt[0] = true;
+        Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured, doubt));
+
+        // A flat kite, markers 1 and 2 mirror images across the line through 0 and 3: the exchange keeps every distance
+        // and the group's volume is nil, so nothing can tell.
+        Vec3[] kite = [new(0, 0, 0), new(0.05, 0.06, 0), new(0.05, -0.06, 0), new(0.1, 0, 0)];
+        var flat = new FastHand(8, kite);
+        judge = (ISwapGeometry)Learned(flat, 200);
+        raw = (Vec3[])flat.Measured[200].Clone();
         Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
         (raw[SwapA], raw[SwapB]) = (raw[SwapB], raw[SwapA]);
         Assert.Equal(0, judge.Judge(SwapA, SwapB, raw, AllMeasured, NoDoubt));
