@@ -24,7 +24,8 @@ internal interface ISwapGeometry
     /// <summary>
     /// Which of two positions of marker <paramref name="i"/> (metres), its measurement <paramref name="measured"/> or the
     /// filter's <paramref name="predicted"/> one, its partners' distances in this frame back, by the rule of
-    /// <see cref="Judge"/>: negative for the prediction, positive for the measurement, zero when the geometry cannot tell.
+    /// <see cref="Judge"/>: negative for the prediction, positive for the measurement (which must also fit them itself,
+    /// within two spreads a partner on average), zero when the geometry cannot tell.
     /// The jump test asks it before it rejects a measurement: a sudden acceleration that the constant-velocity
     /// prediction missed keeps the marker where its partners place it, and the prediction is what is wrong.
     /// </summary>

@@ -334,7 +334,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         {
             return 0;
         }
-        if (SwapJudgeRatio * own <= other && other >= SwapJudgeMinError * partners)
+        if (SwapJudgeRatio * own <= other && other >= SwapJudgeMinError * partners && own <= SwapJudgeMinError * partners)
         {
             return 1;
         }

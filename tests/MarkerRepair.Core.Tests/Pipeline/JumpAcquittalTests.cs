@@ -117,6 +117,10 @@ public sealed class JumpAcquittalTests
         var along = (raw[Tip] - raw[1]).Normalized() * 0.06;
         Assert.Equal(1, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, AllMeasured, NoDoubt));
         Assert.Equal(-1, geometry.Prefer(Tip, raw[Tip] + along, raw[Tip], raw, AllMeasured, NoDoubt));
+        // A measurement 6 mm off the elbow distances (whose spread is under a millimetre) against a prediction 90 mm off:
+        // backed; 9 mm off, it still fits three times better than the prediction but not well itself: no verdict.
+        Assert.Equal(1, geometry.Prefer(Tip, raw[Tip] + (along * 0.1), raw[Tip] + (along * 1.5), raw, AllMeasured, NoDoubt));
+        Assert.Equal(0, geometry.Prefer(Tip, raw[Tip] + (along * 0.15), raw[Tip] + (along * 1.5), raw, AllMeasured, NoDoubt));
         // Both fit: no verdict (the filter's own test stands).
         Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + new Vec3(0, 0.001, 0), raw, AllMeasured, NoDoubt));
     }
