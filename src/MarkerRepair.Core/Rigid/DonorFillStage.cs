@@ -44,6 +44,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private readonly PairDistanceStats _pairs;
     private readonly PairChirality _chirality;
     private readonly bool[] _clean;
+    private readonly bool[] _unswapped;
     private readonly bool[] _trusted;
     private readonly Vec3[] _ring;
     private readonly long[] _lastTrustedTick;
@@ -95,6 +96,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _pairs = new PairDistanceStats(markerCount, frameRateHz, _options.WindowSeconds, _options.PairSampleRateHz);
         _chirality = new PairChirality(markerCount, _pairs, frameRateHz);
         _clean = new bool[_n];
+        _unswapped = new bool[_n];
         _trusted = new bool[_n];
         _ring = new Vec3[RingFrames * _n];
         _lastTrustedTick = new long[_n];
@@ -204,6 +206,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             var trusted = RigidBodyStage.IsAccepted(status[i]) && raw[i].IsValid;
             _trusted[i] = trusted;
             _clean[i] = trusted && status[i] == MeasurementStatus.Accepted;
+            _unswapped[i] = trusted && status[i] != MeasurementStatus.Swapped;
             _ring[row + i] = trusted ? raw[i] : Vec3.Missing;
         }
         var measurementVariance = context.MeasurementSdMetres * context.MeasurementSdMetres;
@@ -232,7 +235,9 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             StartShadow(raw, measurementVariance);
         }
         EvaluateShadows(raw, measurementVariance);
-        _pairs.Update(raw, _trusted);
+        // Not from measurements a running swap exchanged: the statistics would learn the session's labelling within a
+        // second, and a wrong exchange could no longer be vetoed (on the tennis serve one lasted 231 frames).
+        _pairs.Update(raw, _unswapped);
         var previous = (int)((_tick + RingFrames - 1) % RingFrames) * n;
         _chirality.Update(raw, _clean, _tick > 0 ? _ring.AsSpan(previous, n) : default);
         _tick++;

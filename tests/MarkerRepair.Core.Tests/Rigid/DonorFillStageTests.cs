@@ -255,6 +255,50 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
     /// donors of the ranking, and a noise-free rigid cluster is filled exactly.
     /// </summary>
     [Fact]
+    public void PairStatistics_IgnoreMeasurementsARunningSwapExchanged()
+    {
+        // Markers 0 and 1 carry each other's measurements from frame 200 on, marked Swapped (a swap the session is
+        // undoing, or wrongly making): their distances to the others must keep what the labels had before, so that
+        // the swap judge can still veto a wrong exchange. Measurements marked Accepted with the same content are learned.
+        var scene = new Scene(900, 0.0005, 9);
+        DonorFillStage Run(MeasurementStatus swappedAs)
+        {
+            var donors = new DonorFillStage(Scene.Markers, Rate);
+            var context = new RepairContext(Scene.Names(), RepairOptions.Default, Rate, 64);
+            var frame = new MarkerFrame(Scene.Markers, 0);
+            for (var f = 0; f < scene.Frames; f++)
+            {
+                context.ClearOffers();
+                context.FrameNumber = f;
+                for (var m = 0; m < Scene.Markers; m++)
+                {
+                    var exchanged = f >= 200 && m < 2;
+                    context.Raw[m] = scene.Measured[f][exchanged ? 1 - m : m];
+                    context.StatusArray[m] = exchanged ? swappedAs : MeasurementStatus.Accepted;
+                }
+                donors.Process(frame, context);
+            }
+            return donors;
+        }
+        double MeanDistance(int a, int from, int to)
+        {
+            var sum = 0.0;
+            for (var f = from; f < to; f++)
+            {
+                sum += (scene.Truth[f][a] - scene.Truth[f][2]).Length;
+            }
+            return sum / (to - from);
+        }
+        var before = MeanDistance(0, 100, 200);
+        var exchangedDistance = MeanDistance(1, 700, 900);
+        Assert.True(Math.Abs(before - exchangedDistance) > 0.01, "the premise: the exchange changes the distance to marker 2");
+        var swapped = Run(MeasurementStatus.Swapped);
+        Assert.True(Math.Abs(swapped.Pairs.Mean(0, 2) - before) < 0.003, string.Create(CultureInfo.InvariantCulture, $"learned {swapped.Pairs.Mean(0, 2):F4} m, before {before:F4} m"));
+        var accepted = Run(MeasurementStatus.Accepted);
+        Assert.True(Math.Abs(accepted.Pairs.Mean(0, 2) - exchangedDistance) < 0.003, string.Create(CultureInfo.InvariantCulture, $"learned {accepted.Pairs.Mean(0, 2):F4} m, exchanged {exchangedDistance:F4} m, before {before:F4} m"));
+    }
+
+    [Fact]
     public void Fill_OffersMovedSnapshot_WithTheSdOfItsFormula()
     {
         var scene = new Scene(500, 0.0, 5);
