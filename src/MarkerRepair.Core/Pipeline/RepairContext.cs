@@ -214,6 +214,19 @@ public sealed class RepairContext
     /// <summary>1 / sqrt 2: see <see cref="CombinedSd"/>.</summary>
     internal const double CorrelatedCombinationFloor = 0.7071067811865476;
 
+    /// <summary>The session's geometry judge (the donor fill's pair statistics), or null; and which markers are in doubt
+    /// this frame (failing the jump test, or in a swap).</summary>
+    internal ISwapGeometry? Geometry { get; set; }
+
+    internal bool[]? Doubtful { get; set; }
+
+    /// <summary>True when the distances to marker <paramref name="marker"/>'s steadiest partners in this frame back its
+    /// measurement against <paramref name="alternative"/> (a stage's estimate of where it should be), by
+    /// <see cref="ISwapGeometry.Prefer"/>. False without a geometry.</summary>
+    internal bool GeometryBacksMeasurement(int marker, Vec3 alternative) =>
+        Geometry is not null && Doubtful is not null && alternative.IsValid && Raw[marker].IsValid
+        && Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful) > 0;
+
     /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
     /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation
     /// for a rejected measurement.</summary>

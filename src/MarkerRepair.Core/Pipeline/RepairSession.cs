@@ -162,6 +162,8 @@ public sealed class RepairSession
         _restartedFromFill = new bool[_n];
         _runDeviation = new double[_n];
         _doubtful = new bool[_n];
+        _ctx.Geometry = _swapGeometry;
+        _ctx.Doubtful = _doubtful;
         _ownD2 = new double[_n];
         _gateExtra = new double[_n];
         _reinit = new bool[_n];

@@ -148,8 +148,12 @@ public sealed class RigidBodyStage : IFrameStage
             // Only a template that fits the segment's other markers this frame (residual within the spread trusted
             // to judge) can call a marker mis-tracked: a loose fit means the model is wrong in this pose.
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
-                && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i))
+                && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
+                && !context.GeometryBacksMeasurement(i, templatePredicted[i]))
             {
+                // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
+                // against the template: in the serve's fastest phase, with other markers of the segment hidden, the
+                // fit of the few left misplaces the template, not the marker.)
                 if (_stageRejectRun[i] >= context.Options.AcceptStepAfterFrames && IsAccepted(context.Status[i]))
                 {
                     // The detect stage has found every one of these measurements on the marker's own track for as
