@@ -26,6 +26,7 @@ public sealed class RigidBodyStage : IFrameStage
     private readonly Vec3[] _predicted;
     private readonly double[] _predictedWeights;
     private readonly bool[] _tracked;
+    private readonly int[] _segmentSize;
     private readonly double[] _lastDeviation;
     private readonly bool[] _lastRejected;
     private readonly Vec3[] _localOffset;
@@ -56,6 +57,7 @@ public sealed class RigidBodyStage : IFrameStage
         _predicted = new Vec3[n];
         _predictedWeights = new double[n];
         _tracked = new bool[_segmentNames.Length];
+        _segmentSize = new int[_segmentNames.Length];
         _lastDeviation = new double[n];
         _lastRejected = new bool[n];
         _localOffset = new Vec3[n];
@@ -136,6 +138,15 @@ public sealed class RigidBodyStage : IFrameStage
             _tracked[s] = quality[s] != SegmentFitQuality.None;
         }
         var segmentOf = _solver.SegmentOfMarker;
+        Array.Clear(_segmentSize);
+        for (var i = 0; i < segmentOf.Length; i++)
+        {
+            if (segmentOf[i] >= 0)
+            {
+                _segmentSize[segmentOf[i]]++;
+            }
+        }
+        var markersUsed = _solver.MarkersUsed;
         var templatePredicted = _solver.Predicted;
         var misTracked = _solver.MisTracked;
         for (var i = 0; i < _measured.Length; i++)
@@ -149,6 +160,7 @@ public sealed class RigidBodyStage : IFrameStage
             // to judge) can call a marker mis-tracked: a loose fit means the model is wrong in this pose.
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
                 && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
+                && markersUsed[s] - 1 >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
                 && !context.GeometryBacksMeasurement(i, templatePredicted[i]))
             {
                 // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
@@ -335,6 +347,12 @@ public sealed class RigidBodyStage : IFrameStage
 
     /// <summary>Floor of an offered standard deviation, metres.</summary>
     internal const double MinSdMetres = 0.0002;
+
+    /// <summary>A template judges a marker only when its fit used this many of the segment's other markers (all of
+    /// them in a smaller segment): two markers and a prediction place a template well enough to fill a gap, not to
+    /// overrule a measurement (on the tennis serve such fits, with segment mates hidden, were most of the clean
+    /// samples the repair changed).</summary>
+    internal const int MinOthersForRejection = 3;
 
     internal static bool IsAccepted(MeasurementStatus s) =>
         s is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped;
