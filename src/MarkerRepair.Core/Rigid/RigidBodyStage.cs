@@ -160,7 +160,7 @@ public sealed class RigidBodyStage : IFrameStage
             // to judge) can call a marker mis-tracked: a loose fit means the model is wrong in this pose.
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
                 && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
-                && markersUsed[s] - 1 >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
+                && markersUsed[s] >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
                 && !context.GeometryBacksMeasurement(i, templatePredicted[i]))
             {
                 // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
@@ -348,10 +348,9 @@ public sealed class RigidBodyStage : IFrameStage
     /// <summary>Floor of an offered standard deviation, metres.</summary>
     internal const double MinSdMetres = 0.0002;
 
-    /// <summary>A template judges a marker only when its fit used this many of the segment's other markers (all of
-    /// them in a smaller segment): two markers and a prediction place a template well enough to fill a gap, not to
-    /// overrule a measurement (on the tennis serve such fits, with segment mates hidden, were most of the clean
-    /// samples the repair changed).</summary>
+    /// <summary>A template judges a marker only when its fit kept this many of the segment's other markers (all of
+    /// them in a smaller segment; a marker flagged as mis-tracked is not among those kept): two markers and a prediction
+    /// place a template well enough to fill a gap, not to overrule a measurement.</summary>
     internal const int MinOthersForRejection = 3;
 
     internal static bool IsAccepted(MeasurementStatus s) =>
