@@ -13,8 +13,8 @@ internal interface ISwapGeometry
     /// <summary>
     /// Which labelling of markers <paramref name="i"/> and <paramref name="j"/> their partners' distances in this frame
     /// back: negative when the source's labels agree with them and the exchanged ones clearly do not, positive for the
-    /// reverse. When the distances tie (a mirror-symmetric pair), the side the two markers sit on among two partners
-    /// rigid with both decides. Zero when the geometry cannot tell (a flat symmetric group, too few partners, both or
+    /// reverse. When the distances give no verdict (a mirror-symmetric pair, or too few steady partners), the side the
+    /// two markers sit on among two partners rigid with both decides. Zero when the geometry cannot tell (a flat symmetric group, too few partners, both or
     /// neither fit).
     /// <paramref name="raw"/> holds the source's measurements (metres) and <paramref name="status"/> which of them are measured;
     /// partners marked <paramref name="doubtful"/> (in a swap, or failing the jump test, this frame) are no evidence.
@@ -26,8 +26,9 @@ internal interface ISwapGeometry
     /// filter's <paramref name="predicted"/> one, its partners' distances in this frame back, by the rule of
     /// <see cref="Judge"/>: negative for the prediction, positive for the measurement (which must also fit them itself,
     /// within two spreads a partner on average), zero when the geometry cannot tell.
-    /// The jump test asks it before it rejects a measurement: a sudden acceleration that the constant-velocity
-    /// prediction missed keeps the marker where its partners place it, and the prediction is what is wrong.
+    /// The jump test asks it before it rejects a measurement (a sudden acceleration that the constant-velocity
+    /// prediction missed keeps the marker where its partners place it, and the prediction is what is wrong), before it
+    /// ends a run at a spike's end, and the rigid-body stage before it rejects a mis-track (with its template's position).
     /// </summary>
     int Prefer(int i, Vec3 measured, Vec3 predicted, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful);
 }

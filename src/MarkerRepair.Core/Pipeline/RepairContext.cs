@@ -218,6 +218,7 @@ public sealed class RepairContext
     /// this frame (failing the jump test, or in a swap).</summary>
     internal ISwapGeometry? Geometry { get; set; }
 
+    /// <summary>Per marker: in doubt this frame (failing the jump test, or in a swap); owned by the session.</summary>
     internal bool[]? Doubtful { get; set; }
 
     /// <summary>True when the distances to marker <paramref name="marker"/>'s steadiest partners in this frame back its

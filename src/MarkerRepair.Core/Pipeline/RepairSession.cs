@@ -529,8 +529,9 @@ public sealed class RepairSession
             }
             if (WouldBeJump(i, delta2, floor2))
             {
-                if (_runs.RunLength(i) == 0 && GeometryPrefers(i) > 0)
+                if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i]) && GeometryPrefers(i) > 0)
                 {
+                    // (A marker back on the track it had before a suspicious acceptance is the late jump's, below.)
                     Acquit(i);
                     continue;
                 }
@@ -920,8 +921,8 @@ public sealed class RepairSession
         _runs.Clear(i);
     }
 
-    /// <summary>A run of rejections ends when a measurement lies this many times closer to the prediction than the
-    /// run's previous one did: the spike is over and the marker is back.</summary>
+    /// <summary>A run of rejections ends when a measurement lies closer to the prediction than this fraction of the
+    /// run's previous one's distance: the spike is over and the marker is back.</summary>
     private const double SpikeEndRatio = 0.5;
 
     /// <summary>The geometry's verdict (<see cref="ISwapGeometry.Prefer"/>) between marker <paramref name="i"/>'s
@@ -940,6 +941,7 @@ public sealed class RepairSession
     {
         var ctx = _ctx;
         ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
+        _suspectValid[i] = false;
         var span = ctx.TimeSeconds - _lastAcceptedTime[i];
         ctx.ConfirmedMotion[i] = true;
         _reinit[i] = true;

@@ -185,7 +185,7 @@ internal sealed class PairChirality
             return 0;
         }
         if (status[p] == MeasurementStatus.Missing || status[q] == MeasurementStatus.Missing || !raw[p].IsValid || !raw[q].IsValid
-            || doubtful[p] || doubtful[q])
+            || doubtful[p] || doubtful[q] || !Rigid(a, b, p) || !Rigid(a, b, q))
         {
             return 0;
         }
@@ -200,11 +200,10 @@ internal sealed class PairChirality
         // group is changing shape (a partner on a segment that has started to turn), not which way round it is.
         var sd = Math.Sqrt(Math.Max(0, meanSquare - (mean * mean)));
         var allowed = (SpreadRange * sd) + (MinFraction * Math.Abs(mean));
-        if (Math.Abs(v - mean) <= allowed)
-        {
-            return -1;
-        }
-        return Math.Abs(v + mean) <= allowed ? 1 : 0;
+        var own = Math.Abs(v - mean) <= allowed;
+        var mirror = Math.Abs(v + mean) <= allowed;
+        // Both (a spread too wide to tell the two apart) or neither: no verdict.
+        return own == mirror ? 0 : own ? -1 : 1;
     }
 
     private bool Moving(int m, ReadOnlySpan<Vec3> raw, ReadOnlySpan<Vec3> previous) =>
@@ -214,7 +213,8 @@ internal sealed class PairChirality
 
     private bool Rigid(int a, int b, int p) => p >= 0 && _pairs.Sd(a, p) <= MaxPartnerSdMetres && _pairs.Sd(b, p) <= MaxPartnerSdMetres;
 
-    /// <summary>Picks the pair's two partners whose distances to both markers have spread least, and restarts its means.</summary>
+    /// <summary>Picks the pair's two partners whose distances to both markers have spread least, and restarts its means
+    /// if they are not the ones it had.</summary>
     private void Choose(int a, int b, int k)
     {
         var best = -1;
@@ -245,7 +245,12 @@ internal sealed class PairChirality
                 secondSpread = spread;
             }
         }
-        _p[k] = second >= 0 ? best : -1;
+        var p0 = second >= 0 ? best : -1;
+        if (p0 == _p[k] && second == _q[k])
+        {
+            return; // the same partners again (a spread that flickered past the limit): what was learned stands
+        }
+        _p[k] = p0;
         _q[k] = second;
         _mean[k] = 0;
         _meanSquare[k] = 0;
