@@ -196,6 +196,30 @@ public sealed class SwapTrackingTests(ITestOutputHelper output)
         Assert.Contains(events, e => e.Kind == RepairEventKind.SwapEnd && e.FrameNumber == SwapStart + SwapFrames && e.Marker == SwapA);
     }
 
+    [Theory]
+    [InlineData(3)]
+    [InlineData(11)]
+    public void BackFromABridgedGapInFastMotion_TheMeasurementsPassThroughUnchanged(int seed)
+    {
+        // A hand marker hidden for 12 frames while the hand swings at up to 7 m/s: the donor fill bridges the gap, and
+        // the filter restarts on the fill's velocity, which lags the hand. The marker's measurements after the gap are
+        // the marker: none of them is judged by that velocity and replaced.
+        var scene = new FastHand(seed);
+        var session = new RepairSession(FastHand.Names(), Rate, RepairOptions.Default, RepairStages.WithDonorFill([], FastHand.Markers, Rate));
+        var frame = session.CreateFrame(0);
+        var changed = new List<int>();
+        for (var f = 0; f < Frames; f++)
+        {
+            scene.Load(frame, f, (_, m) => m, (g, m, p) => m == 0 && g % 100 >= 50 && g % 100 < 62 && g >= 200 ? Vec3.Missing : p);
+            session.Process(frame);
+            if (f >= 200 && f % 100 >= 62 && frame.Positions[0] != scene.Measured[f][0])
+            {
+                changed.Add(f);
+            }
+        }
+        Assert.True(changed.Count == 0, "changed after the gaps at frames " + string.Join(",", changed));
+    }
+
     [Fact]
     public void TwoSwapsInOneRigidGroup_AtOnce_AreBothUndone()
     {
