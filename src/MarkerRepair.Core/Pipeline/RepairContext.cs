@@ -224,6 +224,12 @@ public sealed class RepairContext
     /// <summary>True when the distances to marker <paramref name="marker"/>'s steadiest partners in this frame back its
     /// measurement against <paramref name="alternative"/> (a stage's estimate of where it should be), by
     /// <see cref="ISwapGeometry.Prefer"/>. False without a geometry.</summary>
+    /// <summary>True when those distances back <paramref name="alternative"/> against the measurement (the reverse of
+    /// <see cref="GeometryBacksMeasurement"/>). False without a geometry.</summary>
+    internal bool GeometryBacksAlternative(int marker, Vec3 alternative) =>
+        Geometry is not null && Doubtful is not null && alternative.IsValid && Raw[marker].IsValid
+        && Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful) < 0;
+
     internal bool GeometryBacksMeasurement(int marker, Vec3 alternative) =>
         Geometry is not null && Doubtful is not null && alternative.IsValid && Raw[marker].IsValid
         && Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful) > 0;

@@ -161,6 +161,7 @@ public sealed class RigidBodyStage : IFrameStage
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
                 && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
                 && markersUsed[s] >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
+                && (markersUsed[s] > MinOthersForRejection || context.Geometry is null || context.GeometryBacksAlternative(i, templatePredicted[i]))
                 && !context.GeometryBacksMeasurement(i, templatePredicted[i]))
             {
                 // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
@@ -350,7 +351,9 @@ public sealed class RigidBodyStage : IFrameStage
 
     /// <summary>A template judges a marker only when its fit kept this many of the segment's other markers (all of
     /// them in a smaller segment; a marker flagged as mis-tracked is not among those kept): two markers and a prediction
-    /// place a template well enough to fill a gap, not to overrule a measurement.</summary>
+    /// place a template well enough to fill a gap, not to overrule a measurement. With this many or fewer, and the
+    /// geometry stage present, the distances to the marker's steadiest partners must also back the template's position
+    /// against the measurement; with more, the template judges alone.</summary>
     internal const int MinOthersForRejection = 3;
 
     internal static bool IsAccepted(MeasurementStatus s) =>
