@@ -221,18 +221,13 @@ public sealed class RepairContext
     /// <summary>Per marker: in doubt this frame (failing the jump test, or in a swap); owned by the session.</summary>
     internal bool[]? Doubtful { get; set; }
 
-    /// <summary>True when the distances to marker <paramref name="marker"/>'s steadiest partners in this frame back its
-    /// measurement against <paramref name="alternative"/> (a stage's estimate of where it should be), by
-    /// <see cref="ISwapGeometry.Prefer"/>. False without a geometry.</summary>
-    /// <summary>True when those distances back <paramref name="alternative"/> against the measurement (the reverse of
-    /// <see cref="GeometryBacksMeasurement"/>). False without a geometry.</summary>
-    internal bool GeometryBacksAlternative(int marker, Vec3 alternative) =>
-        Geometry is not null && Doubtful is not null && alternative.IsValid && Raw[marker].IsValid
-        && Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful) < 0;
-
-    internal bool GeometryBacksMeasurement(int marker, Vec3 alternative) =>
-        Geometry is not null && Doubtful is not null && alternative.IsValid && Raw[marker].IsValid
-        && Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful) > 0;
+    /// <summary>Which of marker <paramref name="marker"/>'s measurement (positive) and <paramref name="alternative"/>
+    /// (negative: the filter's prediction, a stage's estimate) the distances to its steadiest partners in this frame
+    /// back, by <see cref="ISwapGeometry.Prefer"/>; 0 when they cannot tell, or without a geometry.</summary>
+    internal int GeometryVerdict(int marker, Vec3 alternative) =>
+        Geometry is null || Doubtful is null || !alternative.IsValid || !Raw[marker].IsValid
+            ? 0
+            : Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful);
 
     /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
     /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation

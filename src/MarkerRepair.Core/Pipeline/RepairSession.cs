@@ -457,9 +457,7 @@ public sealed class RepairSession
                 // says nothing of its real error, so the filter cannot judge the measurement. It is accepted and
                 // the filter restarts on it; the rigid-body stage, which fits the segment's other markers in this
                 // frame, still rejects it if it is a mis-track.
-                _runs.Clear(i);
-                _reinit[i] = true;
-                _reinitVelocity[i] = ctx.PredictedVelocity[i];
+                Restart(i, ctx.PredictedVelocity[i]);
                 _restartedFromFill[i] = true;
                 continue;
             }
@@ -468,12 +466,9 @@ public sealed class RepairSession
                 // The second measurement after such a restart: the filter's velocity is still the fill's, which
                 // lags a fast limb, so it cannot judge this one either. The track restarts on the two measurements.
                 _restartedFromFill[i] = false;
-                var span = ctx.TimeSeconds - _lastAcceptedTime[i];
-                if (_measuredLast[i] && span > 0)
+                if (_measuredLast[i] && ctx.TimeSeconds > _lastAcceptedTime[i])
                 {
-                    _runs.Clear(i);
-                    _reinit[i] = true;
-                    _reinitVelocity[i] = (ctx.Raw[i] - _anchorPosition[i]) / span;
+                    Restart(i, VelocitySinceAccepted(i));
                     continue;
                 }
             }
@@ -527,9 +522,10 @@ public sealed class RepairSession
             {
                 continue;
             }
-            if (WouldBeJump(i, delta2, floor2))
+            if (_doubtful[i]) // the jump test, as the loop above found it
             {
-                if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i]) && GeometryPrefers(i) > 0)
+                if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i])
+                    && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
                 {
                     // (A marker back on the track it had before a suspicious acceptance is the late jump's, below.)
                     Acquit(i);
@@ -898,7 +894,7 @@ public sealed class RepairSession
             _runDeviation[i] = deviation;
             return;
         }
-        if (deviation < SpikeEndRatio * _runDeviation[i] && GeometryPrefers(i) >= 0)
+        if (deviation < SpikeEndRatio * _runDeviation[i] && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) >= 0)
         {
             // Back to within half the spike's distance of the prediction, in one frame (the run's own track, which a
             // spike's end breaks, allows 120 mm a frame at 50 Hz and would keep rejecting the real marker until the
@@ -925,16 +921,6 @@ public sealed class RepairSession
     /// run's previous one's distance: the spike is over and the marker is back.</summary>
     private const double SpikeEndRatio = 0.5;
 
-    /// <summary>The geometry's verdict (<see cref="ISwapGeometry.Prefer"/>) between marker <paramref name="i"/>'s
-    /// measurement and its prediction; 0 without a geometry stage.</summary>
-    private int GeometryPrefers(int i)
-    {
-        var ctx = _ctx;
-        return _swapGeometry is null || !ctx.PredictedPosition[i].IsValid
-            ? 0
-            : _swapGeometry.Prefer(i, ctx.Raw[i], ctx.PredictedPosition[i], ctx.Raw, ctx.StatusArray, _doubtful);
-    }
-
     /// <summary>Accepts a measurement the jump test failed but the geometry backs: the filter restarts on it, with
     /// the velocity from the last accepted measurement (or the prediction's, after a gap).</summary>
     private void Acquit(int i)
@@ -942,11 +928,21 @@ public sealed class RepairSession
         var ctx = _ctx;
         ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
         _suspectValid[i] = false;
-        var span = ctx.TimeSeconds - _lastAcceptedTime[i];
         ctx.ConfirmedMotion[i] = true;
-        _reinit[i] = true;
-        _reinitVelocity[i] = _measuredLast[i] && span > 0 ? (ctx.Raw[i] - _anchorPosition[i]) / span : ctx.PredictedVelocity[i];
+        Restart(i, _measuredLast[i] && ctx.TimeSeconds > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i]);
     }
+
+    /// <summary>The filter restarts on this frame's measurement with <paramref name="velocity"/> (m/s); any run ends.</summary>
+    private void Restart(int i, Vec3 velocity)
+    {
+        _runs.Clear(i);
+        _reinit[i] = true;
+        _reinitVelocity[i] = velocity;
+    }
+
+    /// <summary>From the last accepted state to this frame's measurement, m/s (the caller checks that time has passed).</summary>
+    private Vec3 VelocitySinceAccepted(int i) =>
+        (_ctx.Raw[i] - _anchorPosition[i]) / (_ctx.TimeSeconds - _lastAcceptedTime[i]);
 
     /// <summary>
     /// True when a rejected measurement lies on the extrapolation of the track held before a recent suspicious

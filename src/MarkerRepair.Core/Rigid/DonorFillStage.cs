@@ -295,7 +295,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             var sd = _pairs.Sd(i, j);
             if (!double.IsNaN(sd))
             {
-                count = InsertRanked(baseIndex, count, n, j, sd);
+                count = InsertRanked(_order.AsSpan(baseIndex, n), _orderSd.AsSpan(baseIndex, n), count, j, sd);
             }
         }
         _orderCount[i] = count;
@@ -370,19 +370,10 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
                 continue;
             }
             var sd = _pairs.Sd(i, p);
-            if (!(sd <= SwapJudgeMaxSdMetres) || (count == SwapJudgeRanked && sd >= bestSd[count - 1]))
+            if (sd <= SwapJudgeMaxSdMetres)
             {
-                continue;
+                count = InsertRanked(best, bestSd, count, p, sd);
             }
-            var at = count < SwapJudgeRanked ? count++ : count - 1;
-            while (at > 0 && bestSd[at - 1] > sd)
-            {
-                bestSd[at] = bestSd[at - 1];
-                best[at] = best[at - 1];
-                at--;
-            }
-            bestSd[at] = sd;
-            best[at] = p;
         }
         for (var k = 0; k < count; k++)
         {
@@ -422,24 +413,25 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     /// <summary>... and at least this per partner (two spreads squared): two labellings that both fit are a tie.</summary>
     internal const double SwapJudgeMinError = 4;
 
-    /// <summary>Inserts donor <paramref name="j"/> with spread <paramref name="sd"/> into the ranking of
-    /// <paramref name="count"/> entries at <paramref name="at0"/> (ascending spread), keeping at most
-    /// <paramref name="capacity"/> (a donor no better than the last of a full ranking is dropped). Returns the new count.</summary>
-    private int InsertRanked(int at0, int count, int capacity, int j, double sd)
+    /// <summary>Inserts marker <paramref name="j"/> with spread <paramref name="sd"/> into the ranking of
+    /// <paramref name="count"/> entries in <paramref name="order"/> and <paramref name="orderSd"/> (ascending spread),
+    /// keeping at most their length (one no better than the last of a full ranking is dropped). Returns the new count.</summary>
+    private static int InsertRanked(Span<int> order, Span<double> orderSd, int count, int j, double sd)
     {
-        if (count == capacity && sd >= _orderSd[at0 + count - 1])
+        var capacity = order.Length;
+        if (count == capacity && sd >= orderSd[count - 1])
         {
             return count;
         }
         var at = count < capacity ? count++ : count - 1;
-        while (at > 0 && _orderSd[at0 + at - 1] > sd)
+        while (at > 0 && orderSd[at - 1] > sd)
         {
-            _orderSd[at0 + at] = _orderSd[at0 + at - 1];
-            _order[at0 + at] = _order[at0 + at - 1];
+            orderSd[at] = orderSd[at - 1];
+            order[at] = order[at - 1];
             at--;
         }
-        _orderSd[at0 + at] = sd;
-        _order[at0 + at] = j;
+        orderSd[at] = sd;
+        order[at] = j;
         return count;
     }
 
@@ -518,7 +510,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
                 var sd = _pairs.Sd(c, j);
                 if (!double.IsNaN(sd))
                 {
-                    picked = InsertRanked(at0, picked, _k, j, sd);
+                    picked = InsertRanked(_order.AsSpan(at0, _k), _orderSd.AsSpan(at0, _k), picked, j, sd);
                 }
             }
             if (picked < 3)

@@ -49,7 +49,6 @@ internal sealed class PairChirality
 
     private readonly int _n;
     private readonly PairDistanceStats _pairs;
-    private readonly int[] _rowStart;
     private readonly int[] _p;
     private readonly int[] _q;
     private readonly double[] _mean;
@@ -66,12 +65,7 @@ internal sealed class PairChirality
         _n = markers;
         _minStep = MinSpeedMetresPerSecond / frameRateHz;
         _pairs = pairs;
-        var count = markers * (markers - 1) / 2;
-        _rowStart = new int[markers];
-        for (int i = 0, k = 0; i < markers; k += markers - 1 - i, i++)
-        {
-            _rowStart[i] = k - i - 1;
-        }
+        var count = pairs.PairCount;
         _p = new int[count];
         _q = new int[count];
         _mean = new double[count];
@@ -94,10 +88,8 @@ internal sealed class PairChirality
         _stripe = 0;
     }
 
-    private int Index(int a, int b) => _rowStart[a] + b;
-
     /// <summary>Samples of the pair (a, b) so far (a &lt; b).</summary>
-    internal int Samples(int a, int b) => _count[Index(a, b)];
+    internal int Samples(int a, int b) => _count[_pairs.Index(a, b)];
 
     /// <summary>Updates one stripe of rows from this frame's measurements (metres); <paramref name="clean"/> marks the
     /// markers accepted as measured.</summary>
@@ -121,7 +113,7 @@ internal sealed class PairChirality
                 {
                     continue;
                 }
-                var k = Index(a, b);
+                var k = _pairs.Index(a, b);
                 var mean = _pairs.Mean(a, b);
                 if (!(mean <= MaxPairMetres))
                 {
@@ -177,7 +169,7 @@ internal sealed class PairChirality
         {
             return 0;
         }
-        var k = Index(a, b);
+        var k = _pairs.Index(a, b);
         var p = _p[k];
         var q = _q[k];
         if (p < 0 || _count[k] < MinSamples || !raw[a].IsValid || !raw[b].IsValid)

@@ -152,5 +152,10 @@ internal sealed class PairDistanceStats
         _stripe = 0;
     }
 
-    private int Index(int i, int j) => i < j ? _rowStart[i] + j : _rowStart[j] + i;
+    /// <summary>The index of the pair (<paramref name="i"/>, <paramref name="j"/>), i != j, in 0 .. <see cref="PairCount"/>:
+    /// the layout other per-pair tables share.</summary>
+    internal int Index(int i, int j) => i < j ? _rowStart[i] + j : _rowStart[j] + i;
+
+    /// <summary>Number of marker pairs, n (n - 1) / 2.</summary>
+    internal int PairCount => _mean.Length;
 }

@@ -58,6 +58,13 @@ public sealed class RigidBodyStage : IFrameStage
         _predictedWeights = new double[n];
         _tracked = new bool[_segmentNames.Length];
         _segmentSize = new int[_segmentNames.Length];
+        foreach (var s in _solver.SegmentOfMarker)
+        {
+            if (s >= 0)
+            {
+                _segmentSize[s]++;
+            }
+        }
         _lastDeviation = new double[n];
         _lastRejected = new bool[n];
         _localOffset = new Vec3[n];
@@ -138,14 +145,6 @@ public sealed class RigidBodyStage : IFrameStage
             _tracked[s] = quality[s] != SegmentFitQuality.None;
         }
         var segmentOf = _solver.SegmentOfMarker;
-        Array.Clear(_segmentSize);
-        for (var i = 0; i < segmentOf.Length; i++)
-        {
-            if (segmentOf[i] >= 0)
-            {
-                _segmentSize[segmentOf[i]]++;
-            }
-        }
         var markersUsed = _solver.MarkersUsed;
         var templatePredicted = _solver.Predicted;
         var misTracked = _solver.MisTracked;
@@ -161,8 +160,7 @@ public sealed class RigidBodyStage : IFrameStage
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
                 && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
                 && markersUsed[s] >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
-                && (markersUsed[s] > MinOthersForRejection || context.Geometry is null || context.GeometryBacksAlternative(i, templatePredicted[i]))
-                && !context.GeometryBacksMeasurement(i, templatePredicted[i]))
+                && GeometryAllowsRejection(i, markersUsed[s], templatePredicted[i], context))
             {
                 // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
                 // against the template: in the serve's fastest phase, with other markers of the segment hidden, the
@@ -355,6 +353,15 @@ public sealed class RigidBodyStage : IFrameStage
     /// geometry stage present, the distances to the marker's steadiest partners must also back the template's position
     /// against the measurement; with more, the template judges alone.</summary>
     internal const int MinOthersForRejection = 3;
+
+    /// <summary>The geometry's say in a mis-track rejection: never when the distances to the marker's steadiest partners
+    /// back its measurement against the template's position; from a fit that kept <see cref="MinOthersForRejection"/>
+    /// or fewer other markers, only when they back the template's position (without the geometry stage, always).</summary>
+    private static bool GeometryAllowsRejection(int i, int kept, Vec3 templatePosition, RepairContext context)
+    {
+        var verdict = context.GeometryVerdict(i, templatePosition);
+        return verdict <= 0 && (kept > MinOthersForRejection || context.Geometry is null || verdict < 0);
+    }
 
     internal static bool IsAccepted(MeasurementStatus s) =>
         s is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped;
