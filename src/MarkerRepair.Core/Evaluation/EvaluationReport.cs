@@ -25,9 +25,11 @@ public sealed class EvaluationReport
         int repairCalls,
         IReadOnlyList<MarkerGroup>? segments,
         IReadOnlyList<string> notes,
-        IReadOnlyDictionary<string, long>? changedAlsoInCleanTake = null)
+        IReadOnlyDictionary<string, long>? changedAlsoInCleanTake = null,
+        IReadOnlyDictionary<string, long>? changedSourceFilled = null)
     {
         _changedAlsoInCleanTake = changedAlsoInCleanTake ?? new Dictionary<string, long>();
+        _changedSourceFilled = changedSourceFilled ?? new Dictionary<string, long>();
         FrameRateHz = frameRateHz;
         FrameCount = frameCount;
         MarkerNames = markerNames;
@@ -109,6 +111,18 @@ public sealed class EvaluationReport
     /// corruption.</summary>
     public long ChangedCleanAlsoInCleanTakeFor(string method) => _changedAlsoInCleanTake.TryGetValue(method, out var n) ? n : 0;
 
+    private readonly IReadOnlyDictionary<string, long> _changedSourceFilled;
+
+    /// <summary>Of <see cref="ChangedCleanFor"/>, and not among <see cref="ChangedCleanAlsoInCleanTakeFor"/>, the samples
+    /// the take's source had gap-filled by linear interpolation (a moving marker exactly on the straight line between its
+    /// neighbours, see <see cref="SourceFilledSamples"/>): not measurements, though the uncorrupted take's repair let them be.</summary>
+    public long ChangedCleanSourceFilledFor(string method) => _changedSourceFilled.TryGetValue(method, out var n) ? n : 0;
+
+    /// <summary>Of <see cref="ChangedCleanFor"/>, the measurements the corruption made the repair change: neither the
+    /// take's own glitches nor its source's fills. The floor is none.</summary>
+    public long ChangedCleanMeasurementsFor(string method) =>
+        ChangedCleanFor(method) - ChangedCleanAlsoInCleanTakeFor(method) - ChangedCleanSourceFilledFor(method);
+
     /// <summary>Changed clean samples of one repair, summed over its rows.</summary>
     public long ChangedCleanFor(string method)
     {
@@ -155,6 +169,18 @@ public sealed class EvaluationReport
             foreach (var m in Methods)
             {
                 w.WriteNumber(m, ChangedCleanAlsoInCleanTakeFor(m));
+            }
+            w.WriteEndObject();
+            w.WriteStartObject("changedCleanSourceFilled");
+            foreach (var m in Methods)
+            {
+                w.WriteNumber(m, ChangedCleanSourceFilledFor(m));
+            }
+            w.WriteEndObject();
+            w.WriteStartObject("changedCleanMeasurements");
+            foreach (var m in Methods)
+            {
+                w.WriteNumber(m, ChangedCleanMeasurementsFor(m));
             }
             w.WriteEndObject();
             w.WriteNumber("cleanSamplesChecked", CleanSamplesChecked);
@@ -276,6 +302,8 @@ public sealed class EvaluationReport
         {
             sb.Append(CultureInfo.InvariantCulture, $"clean samples changed by more than {ChangedThresholdMm:0.###} mm by {m}: {ChangedCleanFor(m)} of {CleanSamplesChecked}\n");
             sb.Append(CultureInfo.InvariantCulture, $"  of which {ChangedCleanAlsoInCleanTakeFor(m)} are changed when the uncorrupted take is repaired too (the take's own glitches)\n");
+            sb.Append(CultureInfo.InvariantCulture, $"  and {ChangedCleanSourceFilledFor(m)} more are samples the take's source had gap-filled (a moving marker exactly on the straight line between its neighbours: not measurements)\n");
+            sb.Append(CultureInfo.InvariantCulture, $"  leaving {ChangedCleanMeasurementsFor(m)} measurements changed because of the corruption\n");
         }
         foreach (var n in Notes)
         {

@@ -34,6 +34,8 @@ internal sealed class EvaluationRun
     private int _repairCalls;
     private readonly bool[]?[] _changedInCleanTake;
     private readonly long[] _changedAlsoInCleanTake;
+    private readonly long[] _changedSourceFilled;
+    private readonly bool[] _sourceFilled;
 
     public EvaluationRun(Take truth, IReadOnlyList<NamedRepair> repairs, EvaluationOptions options, IProgress<double>? progress)
     {
@@ -51,6 +53,8 @@ internal sealed class EvaluationRun
         _filled = new Vec3[_frames];
         _changedInCleanTake = new bool[]?[repairs.Count];
         _changedAlsoInCleanTake = new long[repairs.Count];
+        _changedSourceFilled = new long[repairs.Count];
+        _sourceFilled = SourceFilledSamples.Find(truth);
     }
 
     public EvaluationReport Run()
@@ -81,12 +85,14 @@ internal sealed class EvaluationRun
             methods[i] = _repairs[i].Name;
         }
         var also = new Dictionary<string, long>(StringComparer.Ordinal);
+        var sourceFilled = new Dictionary<string, long>(StringComparer.Ordinal);
         for (var i = 0; i < methods.Length; i++)
         {
             also[methods[i]] = _changedAlsoInCleanTake[i];
+            sourceFilled[methods[i]] = _changedSourceFilled[i];
         }
         return new EvaluationReport(_truth.FrameRateHz, _frames, _truth.MarkerNames, _options, methods, _rows.AsReadOnly(),
-            _cleanChecked, _repairCalls, _groups, _notes.AsReadOnly(), also);
+            _cleanChecked, _repairCalls, _groups, _notes.AsReadOnly(), also, sourceFilled);
     }
 
     private IReadOnlyList<MarkerGroup> Groups()
@@ -465,6 +471,7 @@ internal sealed class EvaluationRun
         long changed = 0;
         long clean = 0;
         long also = 0;
+        long sourceFilled = 0;
         var truth = _truth.Positions;
         var result = output.Positions;
         for (var i = 0; i < truth.Length; i++)
@@ -481,10 +488,15 @@ internal sealed class EvaluationRun
                 {
                     also++;
                 }
+                else if (_sourceFilled[i])
+                {
+                    sourceFilled++;
+                }
             }
         }
         accumulator.AddChangedClean(changed);
         _changedAlsoInCleanTake[repair] += also;
+        _changedSourceFilled[repair] += sourceFilled;
         if (repair == 0)
         {
             _cleanChecked += clean;

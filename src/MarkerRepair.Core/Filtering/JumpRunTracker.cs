@@ -125,12 +125,25 @@ internal sealed class JumpRunTracker
             return false;
         }
         var dt = timeSeconds - _t2[marker];
+        var allowed = _tolerance + MaxAcceleration * dt * dt;
+        return DepartureSquared(marker, timeSeconds, z, velocity) <= allowed * allowed;
+    }
+
+    /// <summary>The squared distance (m^2) from <paramref name="z"/> (metres, at <paramref name="timeSeconds"/>) to where
+    /// the run's own track puts this frame: the straight line through its last two points, or after one point that point
+    /// moved by <paramref name="velocity"/> (m/s). 0 without a run.</summary>
+    public double DepartureSquared(int marker, double timeSeconds, Vec3 z, Vec3 velocity)
+    {
+        if (_length[marker] == 0)
+        {
+            return 0;
+        }
+        var dt = timeSeconds - _t2[marker];
         var span = _t2[marker] - _t1[marker];
         var expected = _length[marker] >= 2 && span > 0
             ? _p2[marker] + (_p2[marker] - _p1[marker]) * (dt / span)
             : _p2[marker] + velocity * dt;
-        var allowed = _tolerance + MaxAcceleration * dt * dt;
-        return (z - expected).LengthSquared <= allowed * allowed;
+        return (z - expected).LengthSquared;
     }
 
     /// <summary>Extends the run with the next rejected measurement and decides; <paramref name="accelerationSd"/>

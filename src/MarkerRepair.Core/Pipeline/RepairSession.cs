@@ -71,6 +71,7 @@ public sealed class RepairSession
     private readonly bool[] _restartedFromFill;
     private readonly double[] _runDeviation;
     private readonly bool[] _doubtful;
+    private readonly bool[] _holdRun;
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
     private readonly bool[] _reinit;
@@ -162,6 +163,7 @@ public sealed class RepairSession
         _restartedFromFill = new bool[_n];
         _runDeviation = new double[_n];
         _doubtful = new bool[_n];
+        _holdRun = new bool[_n];
         _ctx.Geometry = _swapGeometry;
         _ctx.Doubtful = _doubtful;
         _ownD2 = new double[_n];
@@ -477,7 +479,11 @@ public sealed class RepairSession
             var d2 = _filters[i].MahalanobisSquared(ctx.Raw[i], _r, _gateExtra[i]);
             _ownD2[i] = d2;
             // The paper's |x_t - x_{t-1}| > delta, and the innovation gate: both must fail to reject.
-            if (d2 > gate || ContinuesRun(i, floor2))
+            // A run of rejections goes on, inside the gate, while the partners' distances back the prediction against
+            // the measurement: a constant spike's prediction grows uncertain enough to let it in after a frame or two.
+            var holdRun = _runs.RunLength(i) > 0 && d2 <= gate && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
+            _holdRun[i] = holdRun;
+            if (d2 > gate || holdRun || ContinuesRun(i, floor2))
             {
                 // Outside the gate: a swap candidate, and a jump if the paper's test and the floor agree.
                 _flagged[flaggedCount++] = i;
@@ -513,7 +519,7 @@ public sealed class RepairSession
         {
             // Outside the gate but within the floor or delta: accepted below, as good evidence for the geometry as any.
             var i = _flagged[k];
-            _doubtful[i] = _newPartner[i] >= 0 || WouldBeJump(i, delta2, floor2);
+            _doubtful[i] = _newPartner[i] >= 0 || _holdRun[i] || WouldBeJump(i, delta2, floor2);
         }
         for (var k = 0; k < flaggedCount; k++)
         {
@@ -531,7 +537,7 @@ public sealed class RepairSession
                     Acquit(i);
                     continue;
                 }
-                JudgeRejected(i);
+                JudgeRejected(i, floor2);
                 continue;
             }
             // Accepted although outside the gate (saved by delta or the floor): remember the track before it,
@@ -867,7 +873,7 @@ public sealed class RepairSession
         Array.Copy(_newPartner, _swapPartner, _n);
     }
 
-    private void JudgeRejected(int i)
+    private void JudgeRejected(int i, double floor2)
     {
         var ctx = _ctx;
         var z = ctx.Raw[i];
@@ -884,6 +890,17 @@ public sealed class RepairSession
             return;
         }
         var deviation = (z - ctx.PredictedPosition[i]).Length;
+        if (_runs.RunLength(i) > 0 && _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2
+            && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
+        {
+            // The measurement left the run's own track by more than the floor, and the partners back it against the
+            // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
+            // while it was held off. (Not on the run's track: a spike that happens to keep its partners' distances
+            // must not be let in midway.)
+            ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+            Acquit(i);
+            return;
+        }
         if (_runs.RunLength(i) == 0)
         {
             var afterGap = !_measuredLast[i];

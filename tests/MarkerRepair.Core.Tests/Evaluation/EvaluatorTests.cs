@@ -72,6 +72,62 @@ public sealed class EvaluatorTests
     }
 
     [Fact]
+    public void ChangedClean_CountsApart_TheSamplesTheSourceHadInterpolated()
+    {
+        var truth = Truth.Value.Clone();
+        var n = truth.MarkerCount;
+        // Marker 3 at frame 40 (inside the untouched first two seconds) as the recording system's gap fill left it: on the
+        // straight line between its neighbours. Marker 5 at frame 41, moved off that line by a fifth of a millimetre.
+        truth.Positions[(40 * n) + 3] = (truth.Positions[(39 * n) + 3] + truth.Positions[(41 * n) + 3]) * 0.5;
+        truth.Positions[(41 * n) + 5] = ((truth.Positions[(40 * n) + 5] + truth.Positions[(42 * n) + 5]) * 0.5) + new Vec3(0, 0.0002, 0);
+        var found = SourceFilledSamples.Find(truth);
+        Assert.True(found[(40 * n) + 3]);
+        Assert.False(found[(41 * n) + 5]);
+        Assert.Equal(1, found.Count(x => x));
+
+        // A "repair" that moves both samples, but only when something was hidden: the uncorrupted take's repair lets them
+        // be, so neither is the take's own glitch; one was a measurement, the other the source's fill.
+        Take Repair(Take corrupted)
+        {
+            var output = corrupted.Clone();
+            for (var i = 0; i < output.Positions.Length; i++)
+            {
+                if (!output.Positions[i].IsValid)
+                {
+                    output.Positions[i] = truth.Positions[i];
+                }
+            }
+            if (corrupted.Positions.Any(p => !p.IsValid))
+            {
+                output.Positions[(40 * n) + 3] += new Vec3(0.01, 0, 0);
+                output.Positions[(41 * n) + 5] += new Vec3(0.01, 0, 0);
+            }
+            return output;
+        }
+        var report = Evaluator.Evaluate(truth, Repair, Quick with { Scenarios = [Scenario.Single] });
+        var calls = report.RepairCalls;
+        Assert.Equal(2L * calls, report.ChangedCleanFor("repair"));
+        Assert.Equal(0, report.ChangedCleanAlsoInCleanTakeFor("repair"));
+        Assert.Equal(calls, report.ChangedCleanSourceFilledFor("repair"));
+        Assert.Equal(calls, report.ChangedCleanMeasurementsFor("repair"));
+        Assert.Contains("leaving " + calls.ToString(System.Globalization.CultureInfo.InvariantCulture) + " measurements changed", report.ToTable(), StringComparison.Ordinal);
+        using var json = JsonDocument.Parse(report.ToJson());
+        Assert.Equal(calls, json.RootElement.GetProperty("changedCleanSourceFilled").GetProperty("repair").GetInt64());
+    }
+
+    [Fact]
+    public void SourceFilled_FindsNothing_InANoisyTake_OrAMarkerAtRest()
+    {
+        Assert.DoesNotContain(true, SourceFilledSamples.Find(Truth.Value));
+        var still = new Take(100, 0, ["a"], 50);
+        for (var f = 0; f < still.FrameCount; f++)
+        {
+            still.Set(f, 0, new Vec3(0.1, 1.0, 0.2));
+        }
+        Assert.DoesNotContain(true, SourceFilledSamples.Find(still));
+    }
+
+    [Fact]
     public void IdentityRepair_LeavesGapsUnfilled_AndSpikesAtTheirInjectedSize()
     {
         var truth = Truth.Value;

@@ -21,7 +21,8 @@ public sealed class JumpAcquittalTests
 
     /// <summary>A rigid "forearm" turning about a vertical axis through an elbow: a tip marker 0.35 m out (0) and
     /// three markers within 25 mm of the elbow (1..3); and three markers of a "trunk" that moves on its own (4..6).
-    /// The forearm swings 0.3 rad at 0.7 Hz. Metres; measured = truth plus 0.3 mm noise.</summary>
+    /// The forearm swings <c>swing</c> rad (default 0.3) at <c>hz</c> (default 0.7 Hz). Metres; measured = truth plus
+    /// 0.3 mm noise.</summary>
     private sealed class Forearm
     {
         public const int Markers = 7;
@@ -31,8 +32,16 @@ public sealed class JumpAcquittalTests
             new(0.35, 0, 0), new(0.02, 0, 0.01), new(0, 0.02, -0.01), new(-0.01, -0.005, 0.02),
         ];
 
-        public Forearm(int seed)
+        /// <summary>With <c>hand</c>: markers 1..3 sit round the tip, 60 to 80 mm from it in three directions (a hand
+        /// cluster), so that their distances to it pin every direction of its position, not only the radial one.</summary>
+        private static readonly Vec3[] HandOffsets =
+        [
+            new(0.35, 0, 0), new(0.29, 0.05, 0), new(0.30, -0.02, 0.06), new(0.28, -0.01, -0.05),
+        ];
+
+        public Forearm(int seed, double swing = 0.3, double hz = 0.7, bool hand = false)
         {
+            var offsets = hand ? HandOffsets : ArmOffsets;
             var rng = new Random(seed);
             Truth = new Vec3[Frames][];
             Measured = new Vec3[Frames][];
@@ -40,12 +49,12 @@ public sealed class JumpAcquittalTests
             for (var f = 0; f < Frames; f++)
             {
                 var t = f / Rate;
-                var rotation = Quat.FromAxisAngle(new Vec3(0, 1, 0), 0.3 * Math.Sin(2 * Math.PI * 0.7 * t));
+                var rotation = Quat.FromAxisAngle(new Vec3(0, 1, 0), swing * Math.Sin(2 * Math.PI * hz * t));
                 var pose = new RigidTransform(rotation, elbow);
                 var truth = new Vec3[Markers];
-                for (var m = 0; m < ArmOffsets.Length; m++)
+                for (var m = 0; m < offsets.Length; m++)
                 {
-                    truth[m] = pose.Apply(ArmOffsets[m]);
+                    truth[m] = pose.Apply(offsets[m]);
                 }
                 for (var k = 0; k < 3; k++)
                 {
@@ -160,6 +169,51 @@ public sealed class JumpAcquittalTests
             Assert.True((tip[f] - scene.Truth[f][Tip]).Length < 0.03, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
         }
         // Once the spike is over, the marker's measurements pass through unchanged from the first frame.
+        for (var f = 200 + frames; f < Frames; f++)
+        {
+            Assert.True(tip[f] == scene.Measured[f][Tip], $"frame {f}: tip {(tip[f] - scene.Measured[f][Tip]).Length * 1000:F1} mm off its measurement");
+        }
+    }
+
+    [Theory]
+    [InlineData(0.035, 1)]
+    [InlineData(0.035, 2)]
+    [InlineData(0.045, 3)]
+    public void SmallSpike_IsHeldOff_ForAllItsFrames_ThoughThePredictionGrowsUncertain(double size, int seed)
+    {
+        // A spike just over the 30 mm floor at 50 Hz, for 10 frames, on the hand cluster's tip: after a frame or two of
+        // coasting the prediction's covariance admits it to the gate. The distances to the cluster, which it breaks,
+        // keep it held off to its end.
+        var scene = new Forearm(seed, hand: true);
+        var spike = new Vec3(0, size, 0);
+        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..210, Frames, out _);
+        for (var f = 200; f < 210; f++)
+        {
+            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < size / 2, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
+        }
+        for (var f = 210; f < Frames; f++)
+        {
+            Assert.True(tip[f] == scene.Measured[f][Tip], $"frame {f}: tip {(tip[f] - scene.Measured[f][Tip]).Length * 1000:F1} mm off its measurement");
+        }
+    }
+
+    [Theory]
+    [InlineData(4)]
+    [InlineData(7)]
+    [InlineData(10)]
+    public void Spike_OnAFastSwing_IsHeldOffThroughout_AndTheMarkerBackPassesThroughAtOnce(int frames)
+    {
+        // The forearm swings 0.6 rad at 1.2 Hz: the tip at up to 1.6 m/s and 12 m/s^2, near its turn at frame 200, so the
+        // filter's prediction coasts 60 to 220 mm off in 4 to 10 frames while a 50 mm spike is held off, and the real
+        // marker back is that far from it, further than the spike was. The distances to the hand cluster round the tip
+        // decide: the spike is corrected from them and the marker back passes through at once.
+        var scene = new Forearm(8, swing: 0.6, hz: 1.2, hand: true);
+        var spike = (scene.Measured[200][Tip] - scene.Measured[200][1]).Normalized() * 0.05;
+        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..(200 + frames), Frames, out _);
+        for (var f = 200; f < 200 + frames; f++)
+        {
+            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < 0.02, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off");
+        }
         for (var f = 200 + frames; f < Frames; f++)
         {
             Assert.True(tip[f] == scene.Measured[f][Tip], $"frame {f}: tip {(tip[f] - scene.Measured[f][Tip]).Length * 1000:F1} mm off its measurement");
