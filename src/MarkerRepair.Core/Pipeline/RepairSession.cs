@@ -59,6 +59,8 @@ public sealed class RepairSession
     private readonly Vec3[] _anchorPosition;
     private readonly Vec3[] _anchorVelocity;
     private readonly Vec3[] _lastOutput;
+    private readonly Vec3[] _outputVelocity;
+    private readonly double[] _lastOutputTime;
     private readonly bool[] _inGap;
     private readonly long[] _gapStartTick;
     private readonly int[] _swapPartner;
@@ -151,6 +153,8 @@ public sealed class RepairSession
         _anchorPosition = new Vec3[_n];
         _anchorVelocity = new Vec3[_n];
         _lastOutput = new Vec3[_n];
+        _outputVelocity = new Vec3[_n];
+        _lastOutputTime = new double[_n];
         _inGap = new bool[_n];
         _gapStartTick = new long[_n];
         _swapPartner = new int[_n];
@@ -296,6 +300,7 @@ public sealed class RepairSession
         Array.Clear(_filterStartTick);
         Array.Clear(_swapVetoRun);
         Array.Fill(_lastOutput, Vec3.Missing);
+        Array.Fill(_outputVelocity, Vec3.Missing);
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
@@ -891,12 +896,13 @@ public sealed class RepairSession
         }
         var deviation = (z - ctx.PredictedPosition[i]).Length;
         if (_runs.RunLength(i) > 0 && _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2
-            && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
+            && (ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0 || BackOnOutputTrack(i, t, z, floor2)))
         {
             // The measurement left the run's own track by more than the floor, and the partners back it against the
-            // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
-            // while it was held off. (Not on the run's track: a spike that happens to keep its partners' distances
-            // must not be let in midway.)
+            // prediction, or it lands within the floor of where the output (the stages' fills while it was held off)
+            // was heading: the spike is over and the marker is back, however far the prediction coasted meanwhile.
+            // (Not on the run's track: a spike that happens to keep its partners' distances must not be let in
+            // midway.)
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             Acquit(i);
             return;
@@ -932,6 +938,19 @@ public sealed class RepairSession
         _reinit[i] = true;
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
+    }
+
+    /// <summary>True when <paramref name="z"/> lies within the floor (<paramref name="floor2"/>, m^2) of the last output
+    /// moved on by the output's last velocity: where the fills that replaced a held-off marker put it now.</summary>
+    private bool BackOnOutputTrack(int i, double t, Vec3 z, double floor2)
+    {
+        var last = _lastOutput[i];
+        var v = _outputVelocity[i];
+        if (!last.IsValid || !v.IsValid || !(t > _lastOutputTime[i]))
+        {
+            return false;
+        }
+        return (z - (last + (v * (t - _lastOutputTime[i])))).LengthSquared <= floor2;
     }
 
     /// <summary>A run of rejections ends when a measurement lies closer to the prediction than this fraction of the
@@ -1143,7 +1162,12 @@ public sealed class RepairSession
                 _gapStartTick[i] = _tick;
                 ctx.AddEvent(RepairEventKind.GapStart, i);
             }
+            var before = _lastOutput[i];
+            _outputVelocity[i] = before.IsValid && positions[i].IsValid && t > _lastOutputTime[i]
+                ? (positions[i] - before) / (t - _lastOutputTime[i])
+                : Vec3.Missing;
             _lastOutput[i] = positions[i];
+            _lastOutputTime[i] = t;
         }
     }
 
