@@ -495,6 +495,9 @@ public sealed class RepairSession
                 _doubtful[i] = true;
                 continue;
             }
+            // A run that ends inside the gate (the measurement near the prediction or off the run's own track): as
+            // suspicious as a measurement saved by the floor (see JudgeRejected's end of a spike).
+            _suspicious[i] = _runs.RunLength(i) > 0;
             EndRun(i);
             if (_swapGeometry is not null && (_measuredLast[i] || _rejectedLast[i]) && WouldBeJump(i, delta2, floor2))
             {
@@ -924,6 +927,9 @@ public sealed class RepairSession
             // step is accepted): the spike is over, unless the partners back the prediction against it.
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             _runs.Clear(i);
+            // Accepted on the distance alone: remembered as suspicious (the track before the run kept), so that if this
+            // was a spike's smaller part, the marker back on that track is taken back at once (the late jump).
+            _suspicious[i] = true;
             return;
         }
         _runDeviation[i] = deviation;
