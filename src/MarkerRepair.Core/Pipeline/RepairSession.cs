@@ -59,8 +59,9 @@ public sealed class RepairSession
     private readonly Vec3[] _anchorPosition;
     private readonly Vec3[] _anchorVelocity;
     private readonly Vec3[] _lastOutput;
-    private readonly Vec3[] _outputVelocity;
-    private readonly double[] _lastOutputTime;
+    private readonly Vec3[] _outputBefore;
+    private readonly double[] _outputBeforeTime;
+    private double _committedTime = double.NaN;
     private readonly bool[] _inGap;
     private readonly long[] _gapStartTick;
     private readonly int[] _swapPartner;
@@ -153,8 +154,8 @@ public sealed class RepairSession
         _anchorPosition = new Vec3[_n];
         _anchorVelocity = new Vec3[_n];
         _lastOutput = new Vec3[_n];
-        _outputVelocity = new Vec3[_n];
-        _lastOutputTime = new double[_n];
+        _outputBefore = new Vec3[_n];
+        _outputBeforeTime = new double[_n];
         _inGap = new bool[_n];
         _gapStartTick = new long[_n];
         _swapPartner = new int[_n];
@@ -300,7 +301,8 @@ public sealed class RepairSession
         Array.Clear(_filterStartTick);
         Array.Clear(_swapVetoRun);
         Array.Fill(_lastOutput, Vec3.Missing);
-        Array.Fill(_outputVelocity, Vec3.Missing);
+        Array.Fill(_outputBefore, Vec3.Missing);
+        _committedTime = double.NaN;
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
@@ -486,18 +488,17 @@ public sealed class RepairSession
             // The paper's |x_t - x_{t-1}| > delta, and the innovation gate: both must fail to reject.
             // A run of rejections goes on, inside the gate, while the partners' distances back the prediction against
             // the measurement: a constant spike's prediction grows uncertain enough to let it in after a frame or two.
-            var holdRun = _runs.RunLength(i) > 0 && d2 <= gate && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
-            _holdRun[i] = holdRun;
-            if (d2 > gate || holdRun || ContinuesRun(i, floor2))
+            var outside = d2 > gate;
+            var continues = !outside && ContinuesRun(i, floor2);
+            var holdRun = !outside && !continues && _runs.RunLength(i) > 0 && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
+            if (outside || continues || holdRun)
             {
                 // Outside the gate: a swap candidate, and a jump if the paper's test and the floor agree.
                 _flagged[flaggedCount++] = i;
                 _doubtful[i] = true;
+                _holdRun[i] = holdRun;
                 continue;
             }
-            // A run that ends inside the gate (the measurement near the prediction or off the run's own track): as
-            // suspicious as a measurement saved by the floor (see JudgeRejected's end of a spike).
-            _suspicious[i] = _runs.RunLength(i) > 0;
             EndRun(i);
             if (_swapGeometry is not null && (_measuredLast[i] || _rejectedLast[i]) && WouldBeJump(i, delta2, floor2))
             {
@@ -565,12 +566,16 @@ public sealed class RepairSession
             && _runs.Continues(i, ctx.TimeSeconds, ctx.Raw[i], ctx.PredictedVelocity[i]);
     }
 
+    /// <summary>Ends marker <paramref name="i"/>'s run of rejections, if any, with its measurement accepted on the
+    /// distance alone (inside the gate, near the prediction or off the run's own track; or saved by the floor): as
+    /// suspicious as one saved by the floor (see JudgeRejected's end of a spike), so the track before it is kept.</summary>
     private void EndRun(int i)
     {
         if (_runs.RunLength(i) > 0)
         {
             _ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             _runs.Clear(i);
+            _suspicious[i] = true;
         }
     }
 
@@ -950,13 +955,17 @@ public sealed class RepairSession
     /// moved on by the output's last velocity: where the fills that replaced a held-off marker put it now.</summary>
     private bool BackOnOutputTrack(int i, double t, Vec3 z, double floor2)
     {
+        // The last output is the previous frame's; the one before it was kept when that frame held the marker off.
         var last = _lastOutput[i];
-        var v = _outputVelocity[i];
-        if (!last.IsValid || !v.IsValid || !(t > _lastOutputTime[i]))
+        var before = _outputBefore[i];
+        var lastTime = _committedTime;
+        var span = lastTime - _outputBeforeTime[i];
+        if (!last.IsValid || !before.IsValid || !(span > 0) || !(t > lastTime))
         {
             return false;
         }
-        return (z - (last + (v * (t - _lastOutputTime[i])))).LengthSquared <= floor2;
+        var heading = last + ((last - before) * ((t - lastTime) / span));
+        return (z - heading).LengthSquared <= floor2;
     }
 
     /// <summary>A run of rejections ends when a measurement lies closer to the prediction than this fraction of the
@@ -1168,13 +1177,15 @@ public sealed class RepairSession
                 _gapStartTick[i] = _tick;
                 ctx.AddEvent(RepairEventKind.GapStart, i);
             }
-            var before = _lastOutput[i];
-            _outputVelocity[i] = before.IsValid && positions[i].IsValid && t > _lastOutputTime[i]
-                ? (positions[i] - before) / (t - _lastOutputTime[i])
-                : Vec3.Missing;
+            if (st == MeasurementStatus.Rejected)
+            {
+                // Held off: where the output was before this frame (see BackOnOutputTrack), only for such markers.
+                _outputBefore[i] = _lastOutput[i];
+                _outputBeforeTime[i] = _committedTime;
+            }
             _lastOutput[i] = positions[i];
-            _lastOutputTime[i] = t;
         }
+        _committedTime = t;
     }
 
     /// <summary>Samples remembered by the innovation calibration (exponentially weighted).</summary>
