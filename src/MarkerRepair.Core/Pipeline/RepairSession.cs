@@ -59,9 +59,6 @@ public sealed class RepairSession
     private readonly Vec3[] _anchorPosition;
     private readonly Vec3[] _anchorVelocity;
     private readonly Vec3[] _lastOutput;
-    private readonly Vec3[] _outputBefore;
-    private readonly double[] _outputBeforeTime;
-    private double _committedTime = double.NaN;
     private readonly bool[] _inGap;
     private readonly long[] _gapStartTick;
     private readonly int[] _swapPartner;
@@ -154,8 +151,6 @@ public sealed class RepairSession
         _anchorPosition = new Vec3[_n];
         _anchorVelocity = new Vec3[_n];
         _lastOutput = new Vec3[_n];
-        _outputBefore = new Vec3[_n];
-        _outputBeforeTime = new double[_n];
         _inGap = new bool[_n];
         _gapStartTick = new long[_n];
         _swapPartner = new int[_n];
@@ -301,8 +296,7 @@ public sealed class RepairSession
         Array.Clear(_filterStartTick);
         Array.Clear(_swapVetoRun);
         Array.Fill(_lastOutput, Vec3.Missing);
-        Array.Fill(_outputBefore, Vec3.Missing);
-        _committedTime = double.NaN;
+
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
@@ -904,13 +898,12 @@ public sealed class RepairSession
         }
         var deviation = (z - ctx.PredictedPosition[i]).Length;
         if (_runs.RunLength(i) > 0 && _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2
-            && (ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0 || BackOnOutputTrack(i, t, z, floor2)))
+            && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
         {
             // The measurement left the run's own track by more than the floor, and the partners back it against the
-            // prediction, or it lands within the floor of where the output (the stages' fills while it was held off)
-            // was heading: the spike is over and the marker is back, however far the prediction coasted meanwhile.
-            // (Not on the run's track: a spike that happens to keep its partners' distances must not be let in
-            // midway.)
+            // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
+            // while it was held off. (Not on the run's track: a spike that happens to keep its partners' distances
+            // must not be let in midway.)
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             Acquit(i);
             return;
@@ -949,23 +942,6 @@ public sealed class RepairSession
         _reinit[i] = true;
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
-    }
-
-    /// <summary>True when <paramref name="z"/> lies within the floor (<paramref name="floor2"/>, m^2) of the last output
-    /// moved on by the output's last velocity: where the fills that replaced a held-off marker put it now.</summary>
-    private bool BackOnOutputTrack(int i, double t, Vec3 z, double floor2)
-    {
-        // The last output is the previous frame's; the one before it was kept when that frame held the marker off.
-        var last = _lastOutput[i];
-        var before = _outputBefore[i];
-        var lastTime = _committedTime;
-        var span = lastTime - _outputBeforeTime[i];
-        if (!last.IsValid || !before.IsValid || !(span > 0) || !(t > lastTime))
-        {
-            return false;
-        }
-        var heading = last + ((last - before) * ((t - lastTime) / span));
-        return (z - heading).LengthSquared <= floor2;
     }
 
     /// <summary>A run of rejections ends when a measurement lies closer to the prediction than this fraction of the
@@ -1177,15 +1153,8 @@ public sealed class RepairSession
                 _gapStartTick[i] = _tick;
                 ctx.AddEvent(RepairEventKind.GapStart, i);
             }
-            if (st == MeasurementStatus.Rejected)
-            {
-                // Held off: where the output was before this frame (see BackOnOutputTrack), only for such markers.
-                _outputBefore[i] = _lastOutput[i];
-                _outputBeforeTime[i] = _committedTime;
-            }
             _lastOutput[i] = positions[i];
         }
-        _committedTime = t;
     }
 
     /// <summary>Samples remembered by the innovation calibration (exponentially weighted).</summary>

@@ -176,30 +176,6 @@ public sealed class JumpAcquittalTests
     }
 
     [Theory]
-    [InlineData(4)]
-    [InlineData(8)]
-    public void Spike_WhileTheMarkerSlides_TheMarkerBackOnTheFilledTrackPassesThroughAtOnce(int frames)
-    {
-        // As the fast swing above, but the tip's skin slides 25 mm off the hand cluster as the spike starts: the marker
-        // back then fits the partners' distances too loosely for their verdict (under two spreads each), though it
-        // lands where the fills put it while it was held off, far from the coasting prediction. That ends the run.
-        var scene = new Forearm(9, swing: 0.6, hz: 1.2, hand: true);
-        var slide = new Vec3(0, 0.025, 0);
-        for (var f = 200; f < Frames; f++)
-        {
-            scene.Truth[f][Tip] += slide;
-            scene.Measured[f][Tip] += slide;
-        }
-        var spike = (scene.Measured[200][Tip] - scene.Measured[200][1]).Normalized() * 0.05;
-        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..(200 + frames), Frames, out var events);
-        Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.Marker == Tip && e.FrameNumber == 200);
-        for (var f = 200 + frames; f < Frames; f++)
-        {
-            Assert.True(tip[f] == scene.Measured[f][Tip], $"frame {f}: tip {(tip[f] - scene.Measured[f][Tip]).Length * 1000:F1} mm off its measurement");
-        }
-    }
-
-    [Theory]
     [InlineData(0.035, 1)]
     [InlineData(0.035, 2)]
     [InlineData(0.045, 3)]
