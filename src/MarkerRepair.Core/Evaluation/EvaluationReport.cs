@@ -140,7 +140,8 @@ public sealed class EvaluationReport
     /// <summary>
     /// The report as JSON (UTF-8 text) with stable camelCase property names: version, frameRateHz,
     /// frames, markers, seed, untouchedSeconds, changedThresholdMm, methods, repairCalls,
-    /// changedCleanSamples, changedCleanAlsoInCleanTake {method: count}, cleanSamplesChecked, segments [{name, markers [labels]}], notes, and rows
+    /// changedCleanSamples, changedCleanAlsoInCleanTake {method: count}, changedCleanSourceFilled {method: count},
+    /// changedCleanMeasurements {method: count}, cleanSamplesChecked, segments [{name, markers [labels]}], notes, and rows
     /// [{scenario, gapFrames, gapSeconds, method, rmseMm, meanMm, p95Mm, samples, unfilledFraction, trials,
     /// changedClean}]. Non-finite numbers (no samples) are written as null.
     /// </summary>

@@ -28,7 +28,8 @@ internal interface ISwapGeometry
     /// within two spreads a partner on average), zero when the geometry cannot tell.
     /// The jump test asks it before it rejects a measurement (a sudden acceleration that the constant-velocity
     /// prediction missed keeps the marker where its partners place it, and the prediction is what is wrong), before it
-    /// ends a run at a spike's end, and the rigid-body stage before it rejects a mis-track (with its template's position).
+    /// ends a run at a spike's end, whether a measurement that left a run's own track ends the run, whether a run goes
+    /// on inside the gate, and the rigid-body stage before it rejects a mis-track (with its template's position).
     /// </summary>
     int Prefer(int i, Vec3 measured, Vec3 predicted, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful);
 }

@@ -15,8 +15,9 @@ public enum RepairEventKind : byte
     /// <summary>A measurement was rejected as a jump (first frame of a run of rejections).</summary>
     Jump,
 
-    /// <summary>A run of rejected measurements ended with a measurement that fits the prediction again;
-    /// <see cref="RepairEvent.Frames"/> is the run's length.</summary>
+    /// <summary>A run of rejected measurements ended: the measurement fits the prediction again, or is back within half
+    /// the previous one's distance from it, or left the run's own track and the partners' distances back it (then a
+    /// <see cref="JumpAcquitted"/> follows); <see cref="RepairEvent.Frames"/> is the run's length.</summary>
     JumpEnd,
 
     /// <summary>A run of rejected measurements was accepted as real motion; <see cref="RepairEvent.Frames"/> is the

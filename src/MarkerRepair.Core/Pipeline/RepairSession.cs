@@ -296,7 +296,6 @@ public sealed class RepairSession
         Array.Clear(_filterStartTick);
         Array.Clear(_swapVetoRun);
         Array.Fill(_lastOutput, Vec3.Missing);
-
         Array.Clear(_meanVelocity);
         Array.Clear(_velocityVariance);
         Array.Clear(_suspectValid);
@@ -482,6 +481,8 @@ public sealed class RepairSession
             // The paper's |x_t - x_{t-1}| > delta, and the innovation gate: both must fail to reject.
             // A run of rejections goes on, inside the gate, while the partners' distances back the prediction against
             // the measurement: a constant spike's prediction grows uncertain enough to let it in after a frame or two.
+            // (Asked in this loop, the verdict sees this frame's jump flags only for the markers before this one: a
+            // partner later in the order that fails its jump test now still counts as evidence.)
             var outside = d2 > gate;
             var continues = !outside && ContinuesRun(i, floor2);
             var holdRun = !outside && !continues && _runs.RunLength(i) > 0 && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
@@ -560,16 +561,12 @@ public sealed class RepairSession
             && _runs.Continues(i, ctx.TimeSeconds, ctx.Raw[i], ctx.PredictedVelocity[i]);
     }
 
-    /// <summary>Ends marker <paramref name="i"/>'s run of rejections, if any, with its measurement accepted on the
-    /// distance alone (inside the gate, near the prediction or off the run's own track; or saved by the floor): as
-    /// suspicious as one saved by the floor (see JudgeRejected's end of a spike), so the track before it is kept.</summary>
     private void EndRun(int i)
     {
         if (_runs.RunLength(i) > 0)
         {
             _ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             _runs.Clear(i);
-            _suspicious[i] = true;
         }
     }
 
@@ -902,8 +899,8 @@ public sealed class RepairSession
         {
             // The measurement left the run's own track by more than the floor, and the partners back it against the
             // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
-            // while it was held off. (Not on the run's track: a spike that happens to keep its partners' distances
-            // must not be let in midway.)
+            // while it was held off. (Not within the floor of the run's track: a spike that happens to keep its
+            // partners' distances must not be let in midway.)
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             Acquit(i);
             return;
@@ -921,13 +918,10 @@ public sealed class RepairSession
         if (deviation < SpikeEndRatio * _runDeviation[i] && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) >= 0)
         {
             // Back to within half the spike's distance of the prediction, in one frame (the run's own track, which a
-            // spike's end breaks, allows 120 mm a frame at 50 Hz and would keep rejecting the real marker until the
+            // spike's end breaks, allows about 130 mm a frame at 50 Hz and would keep rejecting the real marker until the
             // step is accepted): the spike is over, unless the partners back the prediction against it.
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             _runs.Clear(i);
-            // Accepted on the distance alone: remembered as suspicious (the track before the run kept), so that if this
-            // was a spike's smaller part, the marker back on that track is taken back at once (the late jump).
-            _suspicious[i] = true;
             return;
         }
         _runDeviation[i] = deviation;

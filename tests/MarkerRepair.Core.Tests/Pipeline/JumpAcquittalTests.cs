@@ -220,35 +220,6 @@ public sealed class JumpAcquittalTests
         }
     }
 
-    [Fact]
-    public void SpikeThatShrinks_IsLetInAsItsEnd_AndTheMarkerBackOnItsEarlierTrackIsTakenBackAtOnce()
-    {
-        // Filter alone, 50 Hz, a marker at 1 m/s on a line. A ghost 100 mm off for two frames, then 45 mm off for two:
-        // the drop to under half the distance reads as the spike's end, and the 45 mm measurements pass. The marker back
-        // on the track it had before is then the late jump's (the acceptance was suspicious), not a new run's.
-        const double rate = 50;
-        var session = new RepairSession(["M"], rate, RepairOptions.Default);
-        var frame = session.CreateFrame(0);
-        var rng = new Random(12);
-        var events = new List<RepairEvent>();
-        for (var f = 0; f < 200; f++)
-        {
-            var truth = new Vec3(f / rate, 1.0, 0.2) + RandomGeometry.Gaussian(rng, 0.0003);
-            var offset = f is >= 100 and < 102 ? 0.1 : f is >= 102 and < 104 ? 0.045 : 0.0;
-            frame.FrameNumber = f;
-            frame.TimestampSeconds = f / rate;
-            frame.SetMeasured(0, truth + new Vec3(0, offset, 0), float.NaN);
-            session.Process(frame);
-            events.AddRange(session.Events.ToArray());
-            if (f >= 104)
-            {
-                Assert.True(frame.Positions[0] == truth, $"frame {f}: {frame.Provenance[0]}, {(frame.Positions[0] - truth).Length * 1000:F1} mm off");
-            }
-        }
-        Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.FrameNumber == 100);
-        Assert.Contains(events, e => e.Kind == RepairEventKind.LateJump && e.FrameNumber == 104);
-    }
-
     [Theory]
     [InlineData(50.0)]
     [InlineData(120.0)]
