@@ -116,6 +116,47 @@ public sealed class EvaluatorTests
     }
 
     [Fact]
+    public void ChangedClean_ASourceFillTheCleanTakesRepairChangesToo_CountsAsTheTakesOwn_Once()
+    {
+        var truth = Truth.Value.Clone();
+        var n = truth.MarkerCount;
+        truth.Positions[(40 * n) + 3] = (truth.Positions[(39 * n) + 3] + truth.Positions[(41 * n) + 3]) * 0.5;
+        // Moved in every call, the uncorrupted take's too: a glitch of the take's own, not also a source fill.
+        Take Repair(Take corrupted)
+        {
+            var output = corrupted.Clone();
+            for (var i = 0; i < output.Positions.Length; i++)
+            {
+                if (!output.Positions[i].IsValid)
+                {
+                    output.Positions[i] = truth.Positions[i];
+                }
+            }
+            output.Positions[(40 * n) + 3] += new Vec3(0.01, 0, 0);
+            return output;
+        }
+        var report = Evaluator.Evaluate(truth, Repair, Quick with { Scenarios = [Scenario.Single] });
+        Assert.Equal(report.RepairCalls, report.ChangedCleanFor("repair"));
+        Assert.Equal(report.RepairCalls, report.ChangedCleanAlsoInCleanTakeFor("repair"));
+        Assert.Equal(0, report.ChangedCleanSourceFilledFor("repair"));
+        Assert.Equal(0, report.ChangedCleanMeasurementsFor("repair"));
+    }
+
+    [Fact]
+    public void SourceFilled_IgnoresTheFirstAndLastFrames_AndSamplesBesideAGap()
+    {
+        var take = new Take(100, 0, ["a"], 6);
+        for (var f = 0; f < take.FrameCount; f++)
+        {
+            take.Set(f, 0, new Vec3(0.01 * f, 1.0, 0.2)); // a straight line at 1 m/s: every inner sample is on it
+        }
+        take.Set(3, 0, Vec3.Missing);
+        var found = SourceFilledSamples.Find(take);
+        // Frame 1 has both neighbours; 2 and 4 have the gap beside them; 0 and 5 have only one neighbour.
+        Assert.Equal([false, true, false, false, false, false], found);
+    }
+
+    [Fact]
     public void SourceFilled_FindsNothing_InANoisyTake_OrAMarkerAtRest()
     {
         Assert.DoesNotContain(true, SourceFilledSamples.Find(Truth.Value));
