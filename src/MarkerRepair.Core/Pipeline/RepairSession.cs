@@ -894,17 +894,6 @@ public sealed class RepairSession
             return;
         }
         var deviation = (z - ctx.PredictedPosition[i]).Length;
-        if (_runs.RunLength(i) > 0 && _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2
-            && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
-        {
-            // The measurement left the run's own track by more than the floor, and the partners back it against the
-            // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
-            // while it was held off. (Not within the floor of the run's track: a spike that happens to keep its
-            // partners' distances must not be let in midway.)
-            ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
-            Acquit(i);
-            return;
-        }
         if (_runs.RunLength(i) == 0)
         {
             var afterGap = !_measuredLast[i];
@@ -915,7 +904,21 @@ public sealed class RepairSession
             _runDeviation[i] = deviation;
             return;
         }
-        if (deviation < SpikeEndRatio * _runDeviation[i] && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) >= 0)
+        // Two ways a run can end here, both judged by the partners (asked once, only when one of them applies).
+        var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
+        var backNear = deviation < SpikeEndRatio * _runDeviation[i];
+        var verdict = departs || backNear ? ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) : 0;
+        if (departs && verdict > 0)
+        {
+            // The measurement left the run's own track by more than the floor, and the partners back it against the
+            // prediction: the spike is over and the marker is back where they say, however far the prediction coasted
+            // while it was held off. (Not within the floor of the run's track: a spike that happens to keep its
+            // partners' distances must not be let in midway.)
+            ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+            Acquit(i);
+            return;
+        }
+        if (backNear && verdict >= 0)
         {
             // Back to within half the spike's distance of the prediction, in one frame (the run's own track, which a
             // spike's end breaks, allows about 130 mm a frame at 50 Hz and would keep rejecting the real marker until the

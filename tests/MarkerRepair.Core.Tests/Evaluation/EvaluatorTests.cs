@@ -89,14 +89,7 @@ public sealed class EvaluatorTests
         // be, so neither is the take's own glitch; one was a measurement, the other the source's fill.
         Take Repair(Take corrupted)
         {
-            var output = corrupted.Clone();
-            for (var i = 0; i < output.Positions.Length; i++)
-            {
-                if (!output.Positions[i].IsValid)
-                {
-                    output.Positions[i] = truth.Positions[i];
-                }
-            }
+            var output = FilledFromTruth(corrupted, truth);
             if (corrupted.Positions.Any(p => !p.IsValid))
             {
                 output.Positions[(40 * n) + 3] += new Vec3(0.01, 0, 0);
@@ -124,14 +117,7 @@ public sealed class EvaluatorTests
         // Moved in every call, the uncorrupted take's too: a glitch of the take's own, not also a source fill.
         Take Repair(Take corrupted)
         {
-            var output = corrupted.Clone();
-            for (var i = 0; i < output.Positions.Length; i++)
-            {
-                if (!output.Positions[i].IsValid)
-                {
-                    output.Positions[i] = truth.Positions[i];
-                }
-            }
+            var output = FilledFromTruth(corrupted, truth);
             output.Positions[(40 * n) + 3] += new Vec3(0.01, 0, 0);
             return output;
         }
@@ -154,6 +140,20 @@ public sealed class EvaluatorTests
         var found = SourceFilledSamples.Find(take);
         // Frame 1 has both neighbours; 2 and 4 have the gap beside them; 0 and 5 have only one neighbour.
         Assert.Equal([false, true, false, false, false, false], found);
+    }
+
+    /// <summary>A "repair" that fills every hidden sample of <paramref name="corrupted"/> with the truth exactly.</summary>
+    private static Take FilledFromTruth(Take corrupted, Take truth)
+    {
+        var output = corrupted.Clone();
+        for (var i = 0; i < output.Positions.Length; i++)
+        {
+            if (!output.Positions[i].IsValid)
+            {
+                output.Positions[i] = truth.Positions[i];
+            }
+        }
+        return output;
     }
 
     [Fact]
