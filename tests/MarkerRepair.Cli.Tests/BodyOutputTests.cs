@@ -172,7 +172,7 @@ public sealed class BodyOutputTests
                 Assert.Equal(JsonValueKind.Null, s.GetProperty("meanErrorMm").ValueKind);
             }
             // No model before 2 s (240 frames): those frames are missing.
-            Assert.DoesNotContain(rigid.Positions.AsSpan(0, 239).ToArray(), p => p.IsValid);
+            Assert.DoesNotContain(rigid.Positions.Take(239), p => p.IsValid);
             wellTracked += tracked > 0.8 * take.FrameCount ? 1 : 0;
         }
         Assert.True(wellTracked >= 8, $"{wellTracked} segments tracked on more than 80% of the frames");

@@ -63,12 +63,14 @@ internal static class BenchVerb
                     $"input: {synth.Corrupted.FrameCount} frames x {synth.Corrupted.MarkerCount} markers at {synth.Corrupted.FrameRateHz:0.###} Hz, {size / 1e6:0.0} MB {ext} (made in {gen.Elapsed.TotalSeconds:0.0} s)"));
                 var repairMode = ModeOption.Parse(parse.GetValue(mode));
                 var options = RepairOptions.Default with { Mode = repairMode };
+                var pause0 = GC.GetTotalPauseDuration();
+                var gen2 = GC.CollectionCount(2);
                 var total = Stopwatch.StartNew();
                 var read = Stopwatch.StartNew();
                 var take = TakeFiles.Read(input);
                 read.Stop();
                 var repair = Stopwatch.StartNew();
-                var result = TakeRepairer.Repair(take, options, null, RepairStageFactory.For(repairMode, null));
+                var result = TakeRepairer.Repair(take, options, null, RepairStageFactory.For(repairMode, null), consumeInput: true); // as 'repair' without --plots
                 repair.Stop();
                 var write = Stopwatch.StartNew();
                 TakeFiles.Write(result.Output, output, null, input);
@@ -78,6 +80,7 @@ internal static class BenchVerb
                 console.Out.WriteLine(string.Create(ic, $"read:   {read.Elapsed.TotalSeconds,8:0.000} s"));
                 console.Out.WriteLine(string.Create(ic, $"repair: {repair.Elapsed.TotalSeconds,8:0.000} s ({perFrameUs:0.00} us/frame, {repairMode.ToString().ToLowerInvariant()})"));
                 console.Out.WriteLine(string.Create(ic, $"write:  {write.Elapsed.TotalSeconds,8:0.000} s"));
+                console.Out.WriteLine(string.Create(ic, $"gc:     {(GC.GetTotalPauseDuration() - pause0).TotalSeconds,8:0.000} s paused, {GC.CollectionCount(2) - gen2} full collections"));
                 console.Out.WriteLine(string.Create(ic, $"total:  {total.Elapsed.TotalSeconds,8:0.000} s for {take.DurationSeconds:0} s of capture ({take.DurationSeconds / total.Elapsed.TotalSeconds:0}x real time)"));
                 return ExitCodes.Ok;
             }

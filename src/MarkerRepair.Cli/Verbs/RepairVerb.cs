@@ -70,8 +70,10 @@ internal static class RepairVerb
             var bodyModel = LoadModel(parse.GetValue(model));
             var take = Busy.Run(console, "Reading " + inPath, () => TakeFiles.Read(inPath));
             var watch = Stopwatch.StartNew();
+            // Only the plots (before against after) need the input once it is repaired; without them it is repaired in place.
+            var plotDir = parse.GetValue(plots);
             var result = Busy.RunWithProgress(console, "Repairing", progress =>
-                TakeRepairer.Repair(take, options, progress, parse.GetValue(filterOnly) ? null : RepairStageFactory.For(repairMode, bodyModel)));
+                TakeRepairer.Repair(take, options, progress, parse.GetValue(filterOnly) ? null : RepairStageFactory.For(repairMode, bodyModel), consumeInput: plotDir is null));
             watch.Stop();
             var unit = UnitsOption.Parse(parse.GetValue(units));
             Busy.Run(console, "Writing " + outPath, () =>
@@ -83,7 +85,7 @@ internal static class RepairVerb
             {
                 RepairReportWriter.Write(reportPath, RepairReportWriter.Build(inPath, outPath, result, watch.Elapsed.TotalSeconds), inPath, outPath);
             }
-            if (parse.GetValue(plots) is { } plotDir)
+            if (plotDir is not null)
             {
                 var files = MotionCurvePlots.Write(take, result.Output, plotDir);
                 console.Error.WriteLine($"plots: {files.Count} PNG in {plotDir}");

@@ -14,7 +14,8 @@ namespace MarkerRepair.Core.Pipeline;
 /// the input's own tracks get a suffix; Ids are decimal integers after the input's. Orientations keep a
 /// continuous sign. With a model learned online the segments may change when a model swaps in: a segment first
 /// seen later gets tracks missing before; its markers and parent are those of the last model that had it.
-/// Allocates only when a model swaps in (tracks for new segment names); nothing per frame. Not thread-safe.
+/// Allocates when a model swaps in (tracks for new segment names) and, as the tracks fill, a block of storage per
+/// 4096 frames of each (<see cref="FrameSeries{T}"/>); nothing else per frame. Not thread-safe.
 /// </summary>
 internal sealed class BodyTrackRecorder
 {
@@ -110,26 +111,86 @@ internal sealed class BodyTrackRecorder
         return summaries;
     }
 
-    /// <summary>Mean and 95th percentile (nearest rank) of the finite values, millimetres; NaN when there are none.</summary>
-    internal static (double MeanMm, double P95Mm) ErrorStatisticsMm(float[] errorsMetres)
+    /// <summary>Mean and 95th percentile (nearest rank) of the finite values, millimetres; NaN when there are none.
+    /// The rank is selected, not sorted for: a one-hour take's tracks hold millions of values.</summary>
+    internal static (double MeanMm, double P95Mm) ErrorStatisticsMm(IReadOnlyList<float> errorsMetres)
     {
-        var values = new List<double>(errorsMetres.Length);
+        ArgumentNullException.ThrowIfNull(errorsMetres);
+        var values = new double[errorsMetres.Count];
+        var count = 0;
         double sum = 0;
-        foreach (var e in errorsMetres)
+        for (var f = 0; f < errorsMetres.Count; f++)
         {
+            var e = errorsMetres[f];
             if (float.IsFinite(e))
             {
-                values.Add(e * 1000.0);
+                values[count++] = e * 1000.0;
                 sum += e * 1000.0;
             }
         }
-        if (values.Count == 0)
+        if (count == 0)
         {
             return (double.NaN, double.NaN);
         }
-        values.Sort();
-        var rank = (int)Math.Ceiling(0.95 * values.Count);
-        return (sum / values.Count, values[Math.Clamp(rank, 1, values.Count) - 1]);
+        var rank = (int)Math.Ceiling(0.95 * count);
+        return (sum / count, Select(values.AsSpan(0, count), Math.Clamp(rank, 1, count) - 1));
+    }
+
+    /// <summary>The value that would be at <paramref name="k"/> if <paramref name="values"/> were sorted (Hoare's
+    /// selection, median of three pivots); reorders <paramref name="values"/>.</summary>
+    internal static double Select(Span<double> values, int k)
+    {
+        var lo = 0;
+        var hi = values.Length - 1;
+        while (lo < hi)
+        {
+            var mid = lo + ((hi - lo) >> 1);
+            if (values[mid] < values[lo])
+            {
+                (values[mid], values[lo]) = (values[lo], values[mid]);
+            }
+            if (values[hi] < values[lo])
+            {
+                (values[hi], values[lo]) = (values[lo], values[hi]);
+            }
+            if (values[hi] < values[mid])
+            {
+                (values[hi], values[mid]) = (values[mid], values[hi]);
+            }
+            var pivot = values[mid];
+            var i = lo;
+            var j = hi;
+            while (i <= j)
+            {
+                while (values[i] < pivot)
+                {
+                    i++;
+                }
+                while (pivot < values[j])
+                {
+                    j--;
+                }
+                if (i <= j)
+                {
+                    (values[i], values[j]) = (values[j], values[i]);
+                    i++;
+                    j--;
+                }
+            }
+            if (k <= j)
+            {
+                hi = j;
+            }
+            else if (k >= i)
+            {
+                lo = i;
+            }
+            else
+            {
+                return values[k];
+            }
+        }
+        return values[k];
     }
 
     private void Rebind(BodyModel model, int version)

@@ -42,11 +42,16 @@ public static class TakeRepairer
     /// <param name="progress">Receives the fraction done, 0 to 1, about a hundred times (on the calling thread).</param>
     /// <param name="stageFactory">Builds the stages (rigid bodies, skeleton) for this take's session; null for the filter alone.
     /// Offline mode may use the whole take to calibrate them; realtime stages must only learn causally.</param>
+    /// <param name="consumeInput">Realtime only (offline needs the input whole and ignores it): repair
+    /// <paramref name="input"/> in place, so that the output is the input take, changed, and no copy of the take is
+    /// made (a one-hour 41-marker take's copy is half a gigabyte; <c>markerrepair bench replay</c>). For callers that do
+    /// not need the input afterwards; the output is the same either way.</param>
     public static RepairResult Repair(
         Take input,
         RepairOptions options,
         IProgress<double>? progress = null,
-        Func<Take, IReadOnlyList<IFrameStage>>? stageFactory = null)
+        Func<Take, IReadOnlyList<IFrameStage>>? stageFactory = null,
+        bool consumeInput = false)
     {
         ArgumentNullException.ThrowIfNull(input);
         ArgumentNullException.ThrowIfNull(options);
@@ -59,7 +64,11 @@ public static class TakeRepairer
 
         var n = input.MarkerCount;
         var frames = input.FrameCount;
-        var output = input.Clone();
+        // In place, each sample is read (frame t's input) before it is written (frame t's output), and what the counts
+        // need of the input, whether each sample was measured, is kept aside.
+        var inPlace = consumeInput && !offline;
+        var output = inPlace ? input : input.Clone();
+        var inputValid = inPlace ? new bool[input.Positions.Length] : null;
         var positions = output.Positions;
         var provenance = output.EnsureProvenance();
         var residuals = output.EnsureResiduals();
@@ -88,6 +97,10 @@ public static class TakeRepairer
                 else
                 {
                     frame.SetMissing(m);
+                }
+                if (inputValid is not null)
+                {
+                    inputValid[baseIndex + m] = p.IsValid;
                 }
             }
 
@@ -136,7 +149,7 @@ public static class TakeRepairer
         }
         var segments = bodies?.Finish(output);
         progress?.Report(1.0);
-        return new RepairResult(output, options.Mode, Count(input, output), events, session.DroppedEventCount, segments, bodies?.ModelVersions ?? 0);
+        return new RepairResult(output, options.Mode, Count(input, output, inputValid), events, session.DroppedEventCount, segments, bodies?.ModelVersions ?? 0);
     }
 
     /// <summary>A rejected run later accepted as real motion was real: give its samples their measurements back.</summary>
@@ -389,7 +402,9 @@ public static class TakeRepairer
         return (a * wa + b * wb) * (1.0 / (wa + wb));
     }
 
-    private static MarkerRepairCounts[] Count(Take input, Take output)
+    /// <summary>Per marker counts; <paramref name="inputValid"/>, when given, says which input samples were measured
+    /// (the input was repaired in place).</summary>
+    private static MarkerRepairCounts[] Count(Take input, Take output, bool[]? inputValid)
     {
         var n = input.MarkerCount;
         var counts = new MarkerRepairCounts[n];
@@ -405,7 +420,7 @@ public static class TakeRepairer
                 {
                     unavailable++;
                 }
-                else if (!input.Positions[idx].IsValid)
+                else if (!(inputValid is null ? input.Positions[idx].IsValid : inputValid[idx]))
                 {
                     filled++;
                 }

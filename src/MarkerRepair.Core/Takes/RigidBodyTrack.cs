@@ -4,7 +4,8 @@ namespace MarkerRepair.Core.Takes;
 
 /// <summary>
 /// A rigid body or bone track: position (metres) and orientation per frame, optional mean marker
-/// error (metres), and the markers attached to it. Missing samples are NaN.
+/// error (metres), and the markers attached to it. Missing samples are NaN. The per-frame values are
+/// <see cref="FrameSeries{T}"/>: memory is taken only for the stretches of the take that were written.
 /// </summary>
 public sealed class RigidBodyTrack
 {
@@ -14,12 +15,9 @@ public sealed class RigidBodyTrack
         Name = name;
         Id = id;
         Kind = kind;
-        Positions = new Vec3[frameCount];
-        Array.Fill(Positions, Vec3.Missing);
-        Rotations = new Quat[frameCount];
-        Array.Fill(Rotations, Quat.Missing);
-        MeanErrorMetres = new float[frameCount];
-        Array.Fill(MeanErrorMetres, float.NaN);
+        Positions = new FrameSeries<Vec3>(frameCount, Vec3.Missing);
+        Rotations = new FrameSeries<Quat>(frameCount, Quat.Missing);
+        MeanErrorMetres = new FrameSeries<float>(frameCount, float.NaN);
     }
 
     /// <summary>Asset name, e.g. <c>RB1</c> or <c>Skeleton:Hip</c>.</summary>
@@ -35,13 +33,13 @@ public sealed class RigidBodyTrack
     public string? Parent { get; set; }
 
     /// <summary>Origin position per frame, metres.</summary>
-    public Vec3[] Positions { get; }
+    public FrameSeries<Vec3> Positions { get; }
 
     /// <summary>Orientation per frame (X, Y, Z, W).</summary>
-    public Quat[] Rotations { get; }
+    public FrameSeries<Quat> Rotations { get; }
 
     /// <summary>Mean marker error per frame in metres (NaN where not exported).</summary>
-    public float[] MeanErrorMetres { get; }
+    public FrameSeries<float> MeanErrorMetres { get; }
 
     /// <summary>True when the export had a Mean Marker Error column for this body.</summary>
     public bool HasMeanError { get; set; }

@@ -169,9 +169,9 @@ public sealed class Take
         foreach (var rb in RigidBodies)
         {
             var c = new RigidBodyTrack(rb.Name, rb.Id, rb.Kind, FrameCount) { Parent = rb.Parent, HasMeanError = rb.HasMeanError };
-            Array.Copy(rb.Positions, c.Positions, FrameCount);
-            Array.Copy(rb.Rotations, c.Rotations, FrameCount);
-            Array.Copy(rb.MeanErrorMetres, c.MeanErrorMetres, FrameCount);
+            rb.Positions.CopyTo(c.Positions, FrameCount);
+            rb.Rotations.CopyTo(c.Rotations, FrameCount);
+            rb.MeanErrorMetres.CopyTo(c.MeanErrorMetres, FrameCount);
             foreach (var m in rb.Markers)
             {
                 var cm = new AttachedMarkerTrack(m.Name, m.Id, FrameCount) { HasQuality = m.HasQuality };

@@ -340,7 +340,7 @@ public sealed class BodyTrackRecorderTests
         Assert.True(full.ModelVersions >= 3, $"{full.ModelVersions} model versions");
         Assert.NotEmpty(full.Output.RigidBodies);
         // Before the first model (2 s) nothing is recorded.
-        Assert.All(full.Output.RigidBodies, t => Assert.DoesNotContain(t.Positions.AsSpan(0, 239).ToArray(), p => p.IsValid));
+        Assert.All(full.Output.RigidBodies, t => Assert.DoesNotContain(t.Positions.Take(239), p => p.IsValid));
         foreach (var k in new[] { 241, 481, 1000 })
         {
             var prefix = RepairOnline(Truncate(take, k));
@@ -362,7 +362,82 @@ public sealed class BodyTrackRecorderTests
             {
                 if (!tracks.Any(t => t.Name == u.Name && t.Kind == u.Kind))
                 {
-                    Assert.DoesNotContain(u.Positions.AsSpan(0, k).ToArray(), p => p.IsValid);
+                    Assert.DoesNotContain(u.Positions.Take(k), p => p.IsValid);
+                }
+            }
+        }
+    }
+
+    [Theory]
+    [InlineData(RepairMode.Realtime)]
+    [InlineData(RepairMode.Offline)]
+    public void Repair_ConsumingTheInput_GivesTheSameOutputAsACopy(RepairMode mode)
+    {
+        // The walk with spikes, residuals and a track of its own, so that every part of the output is compared.
+        Take Input()
+        {
+            var take = Walk.Value.Clone();
+            var residuals = take.EnsureResiduals();
+            for (var i = 0; i < residuals.Length; i++)
+            {
+                residuals[i] = take.Positions[i].IsValid ? 0.0002f + 0.0001f * (i % 7) : float.NaN;
+            }
+            foreach (var (marker, frame) in new[] { (3, 400), (12, 650), (20, 900) })
+            {
+                take.Set(frame, marker, take.Get(frame, marker) + new Vec3(0.08, 0, 0));
+            }
+            var own = new RigidBodyTrack("Prop", "1", RigidBodyKind.RigidBody, take.FrameCount);
+            own.Positions[5] = new Vec3(1, 2, 3);
+            take.RigidBodies.Add(own);
+            return take;
+        }
+        var options = RepairOptions.Default with { Mode = mode };
+        var copy = TakeRepairer.Repair(Input(), options, null, RepairStages.ForTake(mode, null));
+        var input = Input();
+        var consumed = TakeRepairer.Repair(input, options, null, RepairStages.ForTake(mode, null), consumeInput: true);
+        // Realtime repairs in place; offline needs the whole input and copies it anyway.
+        Assert.Equal(mode == RepairMode.Realtime, ReferenceEquals(input, consumed.Output));
+        Assert.NotEqual(0, copy.Totals.Corrected);
+        Assert.Equal(copy.Totals, consumed.Totals);
+        Assert.Equal(copy.Counts, consumed.Counts);
+        Assert.Equal(copy.Events, consumed.Events);
+        var a = copy.Output;
+        var b = consumed.Output;
+        for (var i = 0; i < a.Positions.Length; i++)
+        {
+            Assert.True(SameBits(a.Positions[i], b.Positions[i]), $"sample {i}: position differs");
+            Assert.Equal(a.Provenance![i], b.Provenance![i]);
+            Assert.True(SameBits(a.Residuals![i], b.Residuals![i]), $"sample {i}: residual differs");
+        }
+        Assert.Equal(a.RigidBodies.Select(t => t.Name), b.RigidBodies.Select(t => t.Name));
+        Assert.True(a.RigidBodies.Count > 2, $"{a.RigidBodies.Count} tracks");
+        for (var t = 0; t < a.RigidBodies.Count; t++)
+        {
+            for (var f = 0; f < a.FrameCount; f++)
+            {
+                Assert.True(SameBits(a.RigidBodies[t].Positions[f], b.RigidBodies[t].Positions[f]), $"{a.RigidBodies[t].Name} frame {f}: position differs");
+                Assert.True(SameBits(a.RigidBodies[t].Rotations[f], b.RigidBodies[t].Rotations[f]), $"{a.RigidBodies[t].Name} frame {f}: rotation differs");
+            }
+        }
+    }
+
+    [Fact]
+    public void Select_GivesTheOrderStatisticOfASortedCopy()
+    {
+        var rng = new Random(5);
+        foreach (var n in new[] { 1, 2, 3, 10, 101, 4096 })
+        {
+            foreach (var distinct in new[] { 2, 50, 1_000_000 })
+            {
+                var values = new double[n];
+                for (var i = 0; i < n; i++)
+                {
+                    values[i] = rng.Next(distinct) * 0.25;
+                }
+                var sorted = values.Order().ToArray();
+                foreach (var k in new[] { 0, n / 2, (int)Math.Ceiling(0.95 * n) - 1, n - 1 })
+                {
+                    Assert.Equal(sorted[k], BodyTrackRecorder.Select(values.ToArray(), k));
                 }
             }
         }

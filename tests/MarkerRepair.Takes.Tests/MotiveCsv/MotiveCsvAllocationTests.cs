@@ -1,4 +1,5 @@
 using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Takes;
 using MarkerRepair.Takes.MotiveCsv;
 using MarkerRepair.Takes.Trc;
 using MarkerRepair.Tests;
@@ -35,13 +36,15 @@ public sealed class MotiveCsvAllocationTests
     [Fact]
     public void Read_DoublingTheRows_AllocatesOnlyTheTakeStorage()
     {
-        var small = Csv(2000);
-        var large = Csv(4000);
+        // Rigid-body tracks take their storage in blocks of frames: whole blocks here, so that it doubles with the rows.
+        const int frames = 2 * FrameSeries<Vec3>.BlockFrames;
+        var small = Csv(frames);
+        var large = Csv(2 * frames);
 
         var a = Allocated(() => MotiveCsvFile.Read(new MemoryStream(small), "small.csv"));
         var b = Allocated(() => MotiveCsvFile.Read(new MemoryStream(large), "large.csv"));
 
-        var perExtraFrame = (b - a) / 2000.0;
+        var perExtraFrame = (b - a) / (double)frames;
         Assert.InRange(perExtraFrame, StoragePerFrame(true) * 0.9, StoragePerFrame(true) + 16);
     }
 

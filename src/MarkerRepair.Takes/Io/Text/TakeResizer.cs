@@ -35,9 +35,9 @@ internal static class TakeResizer
         foreach (var body in take.RigidBodies)
         {
             var b = new RigidBodyTrack(body.Name, body.Id, body.Kind, frameCount) { Parent = body.Parent, HasMeanError = body.HasMeanError };
-            Array.Copy(body.Positions, b.Positions, frames);
-            Array.Copy(body.Rotations, b.Rotations, frames);
-            Array.Copy(body.MeanErrorMetres, b.MeanErrorMetres, frames);
+            body.Positions.CopyTo(b.Positions, frames);
+            body.Rotations.CopyTo(b.Rotations, frames);
+            body.MeanErrorMetres.CopyTo(b.MeanErrorMetres, frames);
             foreach (var marker in body.Markers)
             {
                 var m = new AttachedMarkerTrack(marker.Name, marker.Id, frameCount) { HasQuality = marker.HasQuality };

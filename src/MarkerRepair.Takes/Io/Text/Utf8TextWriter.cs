@@ -146,8 +146,8 @@ internal sealed class Utf8TextWriter
     /// </summary>
     public void WriteLength(double value, int decimals)
     {
-        var rounded = Math.Round(value, decimals, MidpointRounding.AwayFromZero);
-        if (!double.IsFinite(value) || (double)(float)value != value || (float)rounded == (float)value)
+        // A computed value is almost never exactly a float32: test that first, the rounding only when it is.
+        if (!double.IsFinite(value) || (double)(float)value != value || (float)Math.Round(value, decimals, MidpointRounding.AwayFromZero) == (float)value)
         {
             WriteFixed(value, decimals);
             return;
