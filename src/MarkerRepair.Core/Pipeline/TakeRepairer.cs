@@ -26,7 +26,8 @@ namespace MarkerRepair.Core.Pipeline;
 /// Realtime tracks are causal like the markers. Offline, they are those of the forward pass (the whole-take
 /// model, seeing frames up to t), not re-solved from the blended and smoothed markers.
 /// Motive CSV output holds them; C3D and TRC output ignore them.
-/// Thread-safe in the sense that calls share nothing; the input take is only read.
+/// Thread-safe in the sense that calls share nothing; the input take is only read, unless the caller lets the
+/// repair consume it (see <c>consumeInput</c>).
 /// </summary>
 public static class TakeRepairer
 {
@@ -37,7 +38,7 @@ public static class TakeRepairer
     internal const double SmootherMeanVelocitySeconds = 1.0;
 
     /// <summary>Repairs <paramref name="input"/> in the mode of <paramref name="options"/>.</summary>
-    /// <param name="input">The take (positions in metres; not modified).</param>
+    /// <param name="input">The take (positions in metres; not modified, unless <paramref name="consumeInput"/> in realtime mode).</param>
     /// <param name="options">Tunables and <see cref="RepairOptions.Mode"/>.</param>
     /// <param name="progress">Receives the fraction done, 0 to 1, about a hundred times (on the calling thread).</param>
     /// <param name="stageFactory">Builds the stages (rigid bodies, skeleton) for this take's session; null for the filter alone.
@@ -69,10 +70,11 @@ public static class TakeRepairer
         var inPlace = consumeInput && !offline;
         var output = inPlace ? input : input.Clone();
         var inputValid = inPlace ? new bool[input.Positions.Length] : null;
+        // Before the output's are made: in place they are the input's own, and a take without residuals gets them here.
+        var inputResiduals = input.Residuals;
         var positions = output.Positions;
         var provenance = output.EnsureProvenance();
         var residuals = output.EnsureResiduals();
-        var inputResiduals = input.Residuals;
         var events = new List<RepairEvent>();
         var accepted = offline ? new bool[positions.Length] : null;
         var realtimeSd = offline ? new float[positions.Length] : null;

@@ -71,8 +71,8 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
         }
     }
 
-    /// <summary>Copies the first <paramref name="frames"/> frames into <paramref name="target"/> (blocks never written stay
-    /// unallocated there too).</summary>
+    /// <summary>Copies the first <paramref name="frames"/> frames into <paramref name="target"/>: afterwards they read there
+    /// as they read here (blocks never written here stay unallocated there, or are reset to missing if there they were).</summary>
     public void CopyTo(FrameSeries<T> target, int frames)
     {
         ArgumentNullException.ThrowIfNull(target);
@@ -83,11 +83,15 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
         for (var start = 0; start < frames; start += BlockFrames)
         {
             var source = _blocks[start >> BlockShift];
+            var count = Math.Min(BlockFrames, frames - start);
             if (source is null)
             {
+                if (target._blocks[start >> BlockShift] is { } stale)
+                {
+                    Array.Fill(stale, target.Missing, 0, count);
+                }
                 continue;
             }
-            var count = Math.Min(BlockFrames, frames - start);
             var block = target._blocks[start >> BlockShift] ??= target.NewBlock();
             Array.Copy(source, block, count);
         }

@@ -417,8 +417,12 @@ public sealed class BodyTrackRecorderTests
             {
                 Assert.True(SameBits(a.RigidBodies[t].Positions[f], b.RigidBodies[t].Positions[f]), $"{a.RigidBodies[t].Name} frame {f}: position differs");
                 Assert.True(SameBits(a.RigidBodies[t].Rotations[f], b.RigidBodies[t].Rotations[f]), $"{a.RigidBodies[t].Name} frame {f}: rotation differs");
+                Assert.True(SameBits(a.RigidBodies[t].MeanErrorMetres[f], b.RigidBodies[t].MeanErrorMetres[f]), $"{a.RigidBodies[t].Name} frame {f}: mean error differs");
             }
         }
+        Assert.NotNull(copy.Segments);
+        Assert.Equal(copy.Segments.Select(x => x with { Markers = [] }), consumed.Segments!.Select(x => x with { Markers = [] }));
+        Assert.Equal(copy.Segments.Select(x => string.Join(",", x.Markers)), consumed.Segments!.Select(x => string.Join(",", x.Markers)));
     }
 
     [Fact]

@@ -57,4 +57,17 @@ public sealed class FrameSeriesTests
         Assert.Equal(1, target.Count(q => q.IsValid));
         Assert.Throws<ArgumentOutOfRangeException>(() => source.CopyTo(target, 2 * Block + 6));
     }
+
+    [Fact]
+    public void CopyTo_ATargetWrittenBefore_ReadsAsTheSource()
+    {
+        var source = new FrameSeries<float>(2 * Block, float.NaN);
+        source[3] = 1f;
+        var target = new FrameSeries<float>(2 * Block, float.NaN);
+        target[3] = 5f;
+        target[Block + 7] = 9f;
+        source.CopyTo(target, 2 * Block);
+        Assert.Equal(1f, target[3]);
+        Assert.True(float.IsNaN(target[Block + 7]));
+    }
 }
