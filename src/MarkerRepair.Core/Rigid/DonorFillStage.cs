@@ -17,10 +17,11 @@ namespace MarkerRepair.Core.Rigid;
 /// markers on the trunk or at a joint) and for groups that are rigid only for a while.
 /// <para>The standard deviation it offers is calibrated online, not assumed: shadow fills of measured markers
 /// (<see cref="DonorFillOptions.ShadowRateHz"/> started per second, the markers taking turns) are
-/// checked against the measurement 1, 2, 4, ... 256 frames later, and the mean square error per axis, divided by
-/// the donors' distance variance plus the measurement variance, is kept per gap age, pooled over the markers and
-/// per marker (blended with the pool until the marker has samples of its own); a fill's standard deviation is that
-/// ratio at its age times its own donors' spread. The fusion then takes this fill where it beats the filter's
+/// checked against the measurement 1, 2, 4, ... 256 frames later; per gap age, the mean square error per axis and the
+/// mean of the donors' distance variance plus the measurement variance are kept, pooled over the markers and per
+/// marker (blended with the pool until the marker has samples of its own), and their ratio (a ratio of means: a mean
+/// of per-shadow ratios is ruled by the shadows with the steadiest donors, and on the tennis serve gave gap fills two
+/// to ten times their error as uncertainty) times its own donors' spread is a fill's standard deviation. The fusion then takes this fill where it beats the filter's
 /// extrapolation and the segment fits, and leaves it where it does not. Provenance
 /// <see cref="SampleProvenance.RigidBody"/>. Positions metres. Preallocated; allocation-free per frame; not
 /// thread-safe (one session's thread).</para>
@@ -68,6 +69,11 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private readonly int[] _shadowDonorCount;
     private readonly double[] _shadowSigma2;
     private readonly double[] _ratioMs;
+    private readonly double[] _gapRatio;
+    private readonly double[] _markerE2;
+    private readonly double[] _markerS2;
+    private readonly double[] _poolE2;
+    private readonly double[] _poolS2;
     private readonly int[] _ratioCount;
     private readonly double[] _ratio;
     private readonly double[] _markerMs;
@@ -109,6 +115,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _orderSd = new double[_n * _n];
         _orderCount = new int[_n];
         _lastRotation = new Quat[_n];
+        _gapRatio = new double[_n];
         _template = new Vec3[_k];
         _current = new Vec3[_k];
         _weights = new double[_k];
@@ -123,6 +130,10 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _ratioCount = new int[Buckets];
         _ratio = new double[Buckets];
         _markerMs = new double[_n * Buckets];
+        _markerE2 = new double[_n * Buckets];
+        _markerS2 = new double[_n * Buckets];
+        _poolE2 = new double[Buckets];
+        _poolS2 = new double[Buckets];
         _markerCount = new int[_n * Buckets];
         _inverse = Filtering.InverseCounts.Table(Math.Max(_options.CalibrationMemorySamples, Math.Max(PriorSamples, MarkerMemorySamples)));
         Reset();
@@ -160,7 +171,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
 
     /// <summary>
     /// The ratio for marker <paramref name="marker"/> at gap age <paramref name="ageFrames"/>: per bucket its own shadows'
-    /// mean square ratio, blended with the pooled one (worth <see cref="MarkerPriorSamples"/> of its own samples), never
+    /// mean square error over their mean spread, blended with the pooled one (worth <see cref="MarkerPriorSamples"/> of its own samples), never
     /// decreasing with age, interpolated in log2 of the age. A marker whose fills err more than the body's do (a shin
     /// marker whose best donors are across the knee) gets its own, larger, uncertainty.
     /// </summary>
@@ -256,8 +267,13 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         Array.Clear(_refValid);
         Array.Clear(_orderCount);
         Array.Fill(_lastRotation, Quat.Identity);
+        Array.Clear(_gapRatio);
         Array.Fill(_shadowTick, -1L);
         Array.Clear(_markerMs);
+        Array.Clear(_markerE2);
+        Array.Clear(_markerS2);
+        Array.Clear(_poolE2);
+        Array.Clear(_poolS2);
         Array.Clear(_markerCount);
         for (var b = 0; b < Buckets; b++)
         {
@@ -274,6 +290,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private void StartGap(int i)
     {
         _refValid[i] = false;
+        _gapRatio[i] = 0;
         _orderCount[i] = 0;
         var last = _lastTrustedTick[i];
         if (last < 0 || _tick - last >= RingFrames)
@@ -478,7 +495,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         var estimate = fit.Pose.Apply(_ref[baseIndex + i]);
         var age = Math.Max(1, context.FrameNumber - _refFrame[i]);
         var sigma2 = DonorVariance(i, _pick.AsSpan(0, k)) + measurementVariance;
-        var ratio = ErrorRatio(i, age);
+        // The calibration goes on learning during the gap, but the gap's own uncertainty only grows with its age.
+        var ratio = _gapRatio[i] = Math.Max(_gapRatio[i], ErrorRatio(i, age));
         var sdOut = Math.Sqrt(measurementVariance + (ratio * ratio * sigma2));
         context.OfferEstimate(i, estimate, sdOut, SampleProvenance.RigidBody);
     }
@@ -573,14 +591,28 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
                 continue;
             }
             var error2 = (fit.Pose.Apply(_shadowPositions[p]) - raw[c]).LengthSquared;
-            var sample = Math.Max(0, (error2 / 3) - measurementVariance) / _shadowSigma2[slot];
+            var sigma2 = _shadowSigma2[slot];
+            var sample = Math.Max(0, (error2 / 3) - measurementVariance) / sigma2;
             // Winsorised: one glitch in the take (a marker swapped for a frame) must not say every fill is wild.
             sample = Math.Min(sample, 16 * _ratioMs[b]);
             var count = _ratioCount[b] < _inverse.Length - 1 ? ++_ratioCount[b] : _inverse.Length - 1;
-            _ratioMs[b] += (sample - _ratioMs[b]) * _inverse[count];
             var own = (c * Buckets) + b;
             var ownCount = _markerCount[own] < MarkerMemorySamples ? ++_markerCount[own] : MarkerMemorySamples;
-            _markerMs[own] += (sample - _markerMs[own]) * _inverse[ownCount];
+            // Ratios of means, not means of ratios: a shadow whose donors are very steady (a tiny spread) would
+            // otherwise weigh as much as one across a joint, and a gap's fill, whose best donors are often gone,
+            // was given an uncertainty two to ten times its error (the tennis serve).
+            if (_poolS2[b] <= 0)
+            {
+                // The first measured sample of this bucket: the prior, in the units of its spread.
+                _poolS2[b] = sigma2;
+                _poolE2[b] = _ratioMs[b] * sigma2;
+            }
+            _poolE2[b] += ((sample * sigma2) - _poolE2[b]) * _inverse[count];
+            _poolS2[b] += (sigma2 - _poolS2[b]) * _inverse[count];
+            _ratioMs[b] = _poolE2[b] / _poolS2[b];
+            _markerE2[own] += ((sample * sigma2) - _markerE2[own]) * _inverse[ownCount];
+            _markerS2[own] += (sigma2 - _markerS2[own]) * _inverse[ownCount];
+            _markerMs[own] = _markerE2[own] / _markerS2[own];
             changed = true;
         }
         if (changed)
