@@ -1,5 +1,8 @@
 using System.Globalization;
 using System.Text.Json;
+using MarkerRepair.Core.Geometry;
+using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Takes;
 using MarkerRepair.Tests;
 
 namespace MarkerRepair.Cli.Tests;
@@ -79,6 +82,33 @@ public sealed class RealTakeAccuracyTests
         Assert.Contains(("Derrick:RWRA", 200), acquitted);
         Assert.Contains(("Derrick:RELB", 570), acquitted);
         Assert.Contains(("Derrick:RWRA", 745), acquitted);
+    }
+
+    [Fact]
+    public void TennisServe_SpikeOnTheAcceleratingElbow_EndsWhereTheRigidPartnersPlaceTheMarkerBack()
+    {
+        // RELB displaced by 72 mm for 4 frames (366 to 369) while the arm accelerates from 1.3 to 3.5 m/s: the filter's
+        // prediction coasts 140 mm and more off the elbow while the spike is held off, so the real marker back is
+        // further from it than the spike was, and its distances to its partners cannot tell. The markers that moved
+        // rigidly with it place it at the measurement: the spike ends at once (it was rejected for 7 more frames).
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var elbow = take.IndexOf("Derrick:RELB");
+        var offset = new Vec3(0.0195, 0.0466, 0.0518);
+        for (var f = 366; f < 370; f++)
+        {
+            take.Set(f, elbow, truth.Get(f, elbow) + offset);
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        for (var f = 366; f < 370; f++)
+        {
+            Assert.True((result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length < 0.03, $"frame {f}: {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
+        }
+        for (var f = 370; f < 400; f++)
+        {
+            Assert.True(result.Output.Get(f, elbow) == truth.Get(f, elbow), $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + elbow]}, {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
+        }
+        Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == elbow && e.FrameNumber == truth.FrameNumber(370));
     }
 
     [Fact]

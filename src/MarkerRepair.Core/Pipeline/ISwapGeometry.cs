@@ -32,4 +32,17 @@ internal interface ISwapGeometry
     /// on inside the gate, and the rigid-body stage before it rejects a mis-track (with its template's position).
     /// </summary>
     int Prefer(int i, Vec3 measured, Vec3 predicted, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful);
+
+    /// <summary>
+    /// Where the markers that moved rigidly with marker <paramref name="i"/> place it now: a weighted rigid fit of its
+    /// best-ranked partners measured in this frame (not <paramref name="doubtful"/>), from the last frame the marker was
+    /// trusted to this one, applied to its position then. Returns false when there is no such fit (fewer than three
+    /// partners, or the marker was last trusted too long ago); otherwise the squared distances of
+    /// <paramref name="measured"/> and of <paramref name="alternative"/> from that placement, each divided by the
+    /// per-axis variance of their difference (the fill's calibrated variance at that age plus the measurement's), so that
+    /// each is chi-square with three degrees of freedom when it is right. Unlike <see cref="Prefer"/>, which sees only
+    /// distances, this sees a displacement in any direction.
+    /// </summary>
+    bool Place(int i, Vec3 measured, Vec3 alternative, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
+        ReadOnlySpan<bool> doubtful, double measurementVariance, out double measuredD2, out double alternativeD2);
 }

@@ -229,6 +229,17 @@ public sealed class RepairContext
             ? 0
             : Geometry.Prefer(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful);
 
+    /// <summary>Where the markers that moved rigidly with <paramref name="marker"/> place it now, against its measurement
+    /// and <paramref name="alternative"/> (chi-square distances with three degrees of freedom, by
+    /// <see cref="ISwapGeometry.Place"/>); false when they cannot place it, or without a geometry.</summary>
+    internal bool GeometryPlace(int marker, Vec3 alternative, out double measuredD2, out double alternativeD2)
+    {
+        measuredD2 = double.NaN;
+        alternativeD2 = double.NaN;
+        return Geometry is not null && Doubtful is not null
+            && Geometry.Place(marker, Raw[marker], alternative, Raw, StatusArray, Doubtful, MeasurementSdMetres * MeasurementSdMetres, out measuredD2, out alternativeD2);
+    }
+
     /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
     /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation
     /// for a rejected measurement.</summary>

@@ -428,6 +428,7 @@ public sealed class RepairSession
     private void Detect(double dt)
     {
         var ctx = _ctx;
+        _detectDt = dt;
         var gate = Options.InnovationGateChiSquare;
         var delta = Options.JumpMinDisplacementMetres + Options.JumpExpectedSpeedMetresPerSecond * dt;
         var delta2 = delta * delta;
@@ -904,6 +905,23 @@ public sealed class RepairSession
             _runDeviation[i] = deviation;
             return;
         }
+        if (ctx.GeometryPlace(i, ctx.PredictedPosition[i], out var placedMeasured, out var placedPredicted)
+            && placedMeasured <= PlaceAcceptChiSquare && placedPredicted > Options.InnovationGateChiSquare
+            && placedMeasured * PlaceAcceptDistanceRatio2 < placedPredicted)
+        {
+            // The markers that moved rigidly with it since its last trusted frame place it at the measurement, and the
+            // prediction far off: the spike is over. The prediction coasted while the marker was held off, and a limb
+            // that accelerated meanwhile has left it, further than the spike was (on the tennis serve RELB, back from
+            // a 72 mm spike at 3.5 m/s, was 140 to 700 mm from it and rejected for 7 frames); the distances to the
+            // partners alone could not tell. The filter restarts with the velocity from the last output, which the
+            // stages kept with the limb, not the coasting one.
+            ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
+            ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
+            _suspectValid[i] = false;
+            ctx.ConfirmedMotion[i] = true;
+            Restart(i, _lastOutput[i].IsValid && _detectDt > 0 ? (z - _lastOutput[i]) / _detectDt : ctx.PredictedVelocity[i]);
+            return;
+        }
         // Two ways a run can end here, both judged by the partners (asked once, only when one of them applies).
         var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
         var backNear = deviation < SpikeEndRatio * _runDeviation[i];
@@ -944,6 +962,18 @@ public sealed class RepairSession
     /// <summary>A run of rejections ends when a measurement lies closer to the prediction than this fraction of the
     /// run's previous one's distance: the spike is over and the marker is back.</summary>
     private const double SpikeEndRatio = 0.5;
+
+    /// <summary>A run ends on the rigid placement when the measurement is within this chi-square (three degrees of
+    /// freedom, 99%) of it ...</summary>
+    private const double PlaceAcceptChiSquare = 11.34;
+
+    /// <summary>... and its distance from it is under a quarter of the prediction's (the square of 4 here, as the
+    /// chi-squares are compared): a relative test that holds whatever the placement's calibrated uncertainty, which
+    /// is wide for a marker whose rigid partners are few or close together.</summary>
+    private const double PlaceAcceptDistanceRatio2 = 16;
+
+    /// <summary>The frame's time step as <see cref="Detect"/> got it, seconds.</summary>
+    private double _detectDt;
 
     /// <summary>Accepts a measurement the jump test failed but the geometry backs: the filter restarts on it, with
     /// the velocity from the last accepted measurement (or the prediction's, after a gap).</summary>

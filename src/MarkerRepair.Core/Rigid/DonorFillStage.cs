@@ -363,6 +363,78 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         return SwapJudgeRatio * other <= own && own >= SwapJudgeMinError * partners ? -1 : 0;
     }
 
+    /// <inheritdoc />
+    bool ISwapGeometry.Place(int i, Vec3 measured, Vec3 alternative, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
+        ReadOnlySpan<bool> doubtful, double measurementVariance, out double measuredD2, out double alternativeD2)
+    {
+        measuredD2 = double.NaN;
+        alternativeD2 = double.NaN;
+        var last = _lastTrustedTick[i];
+        if (last < 0 || !measured.IsValid || !alternative.IsValid)
+        {
+            return false;
+        }
+        var n = _n;
+        // The positions at its last trusted frame: still in the ring, or (in a gap, as a run of rejections is to this
+        // stage) the gap's own copy of them.
+        ReadOnlySpan<Vec3> then;
+        if (_inGap[i])
+        {
+            if (!_refValid[i])
+            {
+                return false;
+            }
+            then = _ref.AsSpan(i * n, n);
+        }
+        else if (_tick - last < RingFrames)
+        {
+            then = _ring.AsSpan((int)(last % RingFrames) * n, n);
+        }
+        else
+        {
+            return false;
+        }
+        Span<int> pick = stackalloc int[_k];
+        Span<double> pickSd = stackalloc double[_k];
+        var count = 0;
+        for (var j = 0; j < n; j++)
+        {
+            if (j == i || status[j] == MeasurementStatus.Missing || !raw[j].IsValid || doubtful[j] || !then[j].IsValid)
+            {
+                continue;
+            }
+            var sd = _pairs.Sd(i, j);
+            if (!double.IsNaN(sd))
+            {
+                count = InsertRanked(pick, pickSd, count, j, sd);
+            }
+        }
+        if (count < 3)
+        {
+            return false;
+        }
+        Span<Vec3> template = stackalloc Vec3[count];
+        Span<Vec3> current = stackalloc Vec3[count];
+        Span<double> weights = stackalloc double[count];
+        for (var q = 0; q < count; q++)
+        {
+            var j = pick[q];
+            template[q] = then[j];
+            current[q] = raw[j];
+            weights[q] = 1.0 / ((pickSd[q] * pickSd[q]) + measurementVariance);
+        }
+        if (!HornSolver.TrySolve(template, current, weights, out var fit))
+        {
+            return false;
+        }
+        var placed = fit.Pose.Apply(then[i]);
+        var ratio = ErrorRatio(i, Math.Max(1, _tick - last));
+        var variance = (2 * measurementVariance) + (ratio * ratio * (DonorVariance(i, pick[..count]) + measurementVariance));
+        measuredD2 = (measured - placed).LengthSquared / variance;
+        alternativeD2 = (alternative - placed).LengthSquared / variance;
+        return true;
+    }
+
     /// <summary>Fewest partners for a verdict between a marker's measurement and its prediction: a single marker has
     /// no second marker's partners to add.</summary>
     internal const int PreferPartners = 3;

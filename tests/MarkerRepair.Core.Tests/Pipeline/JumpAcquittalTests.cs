@@ -152,6 +152,34 @@ public sealed class JumpAcquittalTests
         Assert.Equal(0, geometry.Prefer(Tip, raw[Tip], raw[Tip] + along, raw, missing, NoDoubt));
     }
 
+    [Fact]
+    public void Place_PutsTheMarkerWhereItsRigidPartnersCarryIt_AndSeesADisplacementInAnyDirection()
+    {
+        var scene = new Forearm(5, hand: true);
+        var geometry = (ISwapGeometry)Learned(scene, 200);
+        var raw = (Vec3[])scene.Measured[200].Clone();
+        foreach (var direction in new[] { new Vec3(1, 0, 0), new Vec3(0, 1, 0), new Vec3(0, 0, 1), new Vec3(0.6, -0.8, 0) })
+        {
+            // Frame 199 was the tip's last trusted frame: the hand cluster carries it to frame 200.
+            Assert.True(geometry.Place(Tip, raw[Tip], raw[Tip] + (direction * 0.02), raw, AllMeasured, NoDoubt, 0.0003 * 0.0003, out var measured, out var displaced));
+            Assert.True(measured < 11.34, $"the measurement itself: chi-square {measured:F1}");
+            Assert.True(displaced > 36, $"20 mm along {direction}: chi-square {displaced:F1}");
+        }
+    }
+
+    [Fact]
+    public void Place_CannotPlace_WithoutStatistics_OrWithFewerThanThreePartners()
+    {
+        var scene = new Forearm(9, hand: true);
+        var raw = (Vec3[])scene.Measured[200].Clone();
+        Assert.False(((ISwapGeometry)Learned(scene, 1)).Place(Tip, raw[Tip], raw[Tip], raw, AllMeasured, NoDoubt, 1e-7, out _, out _));
+        var geometry = (ISwapGeometry)Learned(scene, 200);
+        var doubt = new bool[Forearm.Markers];
+        doubt[1] = doubt[2] = doubt[3] = doubt[4] = true;
+        Assert.False(geometry.Place(Tip, raw[Tip], raw[Tip], raw, AllMeasured, doubt, 1e-7, out var measured, out _));
+        Assert.True(double.IsNaN(measured));
+    }
+
     [Theory]
     [InlineData(2)]
     [InlineData(4)]
