@@ -536,7 +536,7 @@ public sealed class RepairSession
             if (_doubtful[i]) // the jump test, as the loop above found it
             {
                 if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i])
-                    && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
+                    && (ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0))
                 {
                     // (A marker back on the track it had before a suspicious acceptance is the late jump's, below.)
                     Acquit(i);
@@ -905,9 +905,7 @@ public sealed class RepairSession
             _runDeviation[i] = deviation;
             return;
         }
-        if (ctx.GeometryPlace(i, ctx.PredictedPosition[i], out var placedMeasured, out var placedPredicted)
-            && placedMeasured <= PlaceAcceptChiSquare && placedPredicted > Options.InnovationGateChiSquare
-            && placedMeasured * PlaceAcceptDistanceRatio2 < placedPredicted)
+        if (PlacementBacksMeasurement(i))
         {
             // The markers that moved rigidly with it since its last trusted frame place it at the measurement, and the
             // prediction far off: the spike is over. The prediction coasted while the marker was held off, and a limb
@@ -971,6 +969,14 @@ public sealed class RepairSession
     /// chi-squares are compared): a relative test that holds whatever the placement's calibrated uncertainty, which
     /// is wide for a marker whose rigid partners are few or close together.</summary>
     private const double PlaceAcceptDistanceRatio2 = 16;
+
+    /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
+    /// at its measurement (within <see cref="PlaceAcceptChiSquare"/>), and its prediction far off (outside the gate, and
+    /// four times as far).</summary>
+    private bool PlacementBacksMeasurement(int i) =>
+        _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
+        && measured <= PlaceAcceptChiSquare && predicted > Options.InnovationGateChiSquare
+        && measured * PlaceAcceptDistanceRatio2 < predicted;
 
     /// <summary>The frame's time step as <see cref="Detect"/> got it, seconds.</summary>
     private double _detectDt;
