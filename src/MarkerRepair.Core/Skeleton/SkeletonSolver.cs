@@ -222,7 +222,10 @@ internal sealed class SkeletonSolver
     /// <summary>
     /// After <see cref="Solve"/>: where the skeleton would have placed tracked segment <paramref name="s"/> had
     /// all its markers been hidden, from its tracked neighbours' joint centres, the twist from its rotation relative
-    /// to its neighbours a prior-horizon ago (as stale as the prior a gap has once it outlasts the filter's prediction). Only
+    /// to its neighbours a prior-horizon ago (as stale as the prior a gap has once it outlasts the filter's prediction),
+    /// pinned only by neighbours fitted to three markers of their own (one short of markers may owe its twist to this
+    /// segment's joint, which a gap would not give it: on the tennis serve a two-marker shank so pinned the thigh's knee,
+    /// and the trial said 6 mm where real gaps of the thigh erred 20 to 170 mm). Only
     /// for a segment whose neighbours are all tracked (its placement then touches no other segment's state).
     /// False when it is hidden, a neighbour is not tracked, or no placement is possible. Allocation-free.
     /// </summary>
@@ -257,7 +260,9 @@ internal sealed class SkeletonSolver
         _tracked[s] = false;
         _prior[s] = prior;
         _component[s] = -1;
+        _trial = true;
         PlaceComponent(s, int.MaxValue);
+        _trial = false;
         if (_placed[s])
         {
             pose = _pose[s];
@@ -629,7 +634,12 @@ internal sealed class SkeletonSolver
     /// centre anywhere on a sphere of that radius.
     /// </summary>
     private bool PinsJoint(int s, Vec3 centre) =>
-        _rigid.TwistObserved[s] || centre.Length <= UnrotatedJointMetres;
+        (_trial ? _rigid.Quality[s] == SegmentFitQuality.Full : _rigid.TwistObserved[s]) || centre.Length <= UnrotatedJointMetres;
+
+    /// <summary>Placing a tracked segment as if hidden (<see cref="TryPlaceTracked"/>): a neighbour short of three
+    /// markers of its own may have observed its twist only through the joint it shares with that segment, which a
+    /// real gap would not give it, so only a neighbour fitted to three markers of its own pins a joint.</summary>
+    private bool _trial;
 
     /// <summary>Largest distance from a joint centre to the origin of a segment whose rotation is not observed for the
     /// segment still to place the joint, metres.</summary>

@@ -131,4 +131,41 @@ public sealed class SkeletonPinTests
         }
         Assert.True(worst < 0.01, string.Create(CultureInfo.InvariantCulture, $"joint off by {worst * 1000:F2} mm"));
     }
+
+    [Theory]
+    [InlineData(0.3, false)]
+    [InlineData(0.015, true)]
+    public void TrialPlacement_OfATrackedSegment_PinsOnlyWhatARealGapWould(double jointDistance, bool placedExpected)
+    {
+        // The upper segment keeps two markers and the lower one all four: the upper fit's twist is observed through the
+        // joint the lower one places, which a gap of the lower one would take away. Its trial placement as if hidden (the
+        // error the skeleton's offers are floored by) must not hang it from that joint: with the joint 30 cm out it is
+        // not placed, as a real gap does not place it (above); 15 mm out, it is, as in a real gap.
+        var jointInUpper = new Vec3(jointDistance, 0, 0);
+        var model = Model(jointInUpper);
+        var rigid = new RigidBodySolver(model, Names);
+        var skeleton = new SkeletonSolver(rigid);
+        var lower = model.IndexOfSegment("Lower");
+        var upper = model.IndexOfSegment("Upper");
+        var frame = new Vec3[Names.Length];
+        var observedThroughTheJoint = 0;
+        for (var f = 0; f < ShowFrames + HideFrames; f++)
+        {
+            var (u, l) = Poses(f, jointInUpper);
+            for (var k = 0; k < 4; k++)
+            {
+                frame[k] = f >= ShowFrames && k >= 2 ? Vec3.Missing : u.Apply(UpperTemplate[k]);
+                frame[4 + k] = l.Apply(LowerTemplate[k]);
+            }
+            rigid.Solve(frame, [], [], []);
+            skeleton.Solve([]);
+            if (f < ShowFrames)
+            {
+                continue;
+            }
+            observedThroughTheJoint += rigid.TwistObserved[upper] ? 1 : 0;
+            Assert.Equal(placedExpected, skeleton.TryPlaceTracked(lower, out _));
+        }
+        Assert.Equal(HideFrames, observedThroughTheJoint);
+    }
 }
