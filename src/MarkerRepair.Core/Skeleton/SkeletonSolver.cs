@@ -223,9 +223,9 @@ internal sealed class SkeletonSolver
     /// After <see cref="Solve"/>: where the skeleton would have placed tracked segment <paramref name="s"/> had
     /// all its markers been hidden, from its tracked neighbours' joint centres, the twist from its rotation relative
     /// to its neighbours a prior-horizon ago (as stale as the prior a gap has once it outlasts the filter's prediction),
-    /// pinned only by neighbours fitted to three markers of their own (one short of markers may owe its twist to this
-    /// segment's joint, which a gap would not give it: on the tennis serve a two-marker shank so pinned the thigh's knee,
-    /// and the trial said 6 mm where real gaps of the thigh erred 20 to 170 mm). Only
+    /// pinned only by neighbours whose twist a gap of this segment would leave observed (one short of markers may owe
+    /// its twist to this segment's joint: on the tennis serve a two-marker shank so pinned the thigh's knee, and the
+    /// trial said 6 mm where real gaps of the thigh erred 20 to 190 mm). Only
     /// for a segment whose neighbours are all tracked (its placement then touches no other segment's state).
     /// False when it is hidden, a neighbour is not tracked, or no placement is possible. Allocation-free.
     /// </summary>
@@ -261,6 +261,7 @@ internal sealed class SkeletonSolver
         _prior[s] = prior;
         _component[s] = -1;
         _trial = true;
+        _trialSegment = s;
         PlaceComponent(s, int.MaxValue);
         _trial = false;
         if (_placed[s])
@@ -634,11 +635,33 @@ internal sealed class SkeletonSolver
     /// centre anywhere on a sphere of that radius.
     /// </summary>
     private bool PinsJoint(int s, Vec3 centre) =>
-        (_trial ? _rigid.Quality[s] == SegmentFitQuality.Full : _rigid.TwistObserved[s]) || centre.Length <= UnrotatedJointMetres;
+        (_trial ? _rigid.Quality[s] == SegmentFitQuality.Full || (_rigid.TwistObserved[s] && HasOtherFullNeighbour(s, _trialSegment)) : _rigid.TwistObserved[s])
+        || centre.Length <= UnrotatedJointMetres;
+
+
+    /// <summary>The segment under trial while <see cref="_trial"/>.</summary>
+    private int _trialSegment = -1;
+
+    /// <summary>Segment <paramref name="s"/> has a neighbour other than <paramref name="except"/> fitted to three markers
+    /// of its own, whose joint can complete a fit of two markers.</summary>
+    private bool HasOtherFullNeighbour(int s, int except)
+    {
+        for (var i = 0; i < _incidentCount[s]; i++)
+        {
+            var j = _incident[_incidentStart[s] + i];
+            var other = _rigid.JointParent[j] == s ? _rigid.JointChild[j] : _rigid.JointParent[j];
+            if (other != except && _rigid.Quality[other] == SegmentFitQuality.Full)
+            {
+                return true;
+            }
+        }
+        return false;
+    }
 
     /// <summary>Placing a tracked segment as if hidden (<see cref="TryPlaceTracked"/>): a neighbour short of three
     /// markers of its own may have observed its twist only through the joint it shares with that segment, which a
-    /// real gap would not give it, so only a neighbour fitted to three markers of its own pins a joint.</summary>
+    /// real gap would not give it, so it pins a joint only when another of its neighbours is fitted to three markers
+    /// (whose joint completes its fit without the segment under trial), or when it is itself.</summary>
     private bool _trial;
 
     /// <summary>Largest distance from a joint centre to the origin of a segment whose rotation is not observed for the

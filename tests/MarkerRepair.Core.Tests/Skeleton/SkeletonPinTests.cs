@@ -168,4 +168,62 @@ public sealed class SkeletonPinTests
         }
         Assert.Equal(HideFrames, observedThroughTheJoint);
     }
+
+    [Fact]
+    public void TrialPlacement_IsPinnedByATwoMarkerNeighbour_WhoseOtherNeighbourCompletesItsFit()
+    {
+        // Upper (four markers) - Middle (two markers) - Lower (four markers). Middle's twist comes from Upper's joint,
+        // which a gap of Lower leaves in place: Lower's trial placement hangs from Middle's joint, as a real gap would.
+        var upper = new List<SegmentMarker>();
+        var middle = new List<SegmentMarker>();
+        var lower = new List<SegmentMarker>();
+        for (var k = 0; k < 4; k++)
+        {
+            upper.Add(new SegmentMarker(Names[k], UpperTemplate[k], 0.0005));
+            lower.Add(new SegmentMarker("M" + Names[4 + k], LowerTemplate[k], 0.0005));
+        }
+        middle.Add(new SegmentMarker("Mid1", new Vec3(0.03, 0.05, 0), 0.0005));
+        middle.Add(new SegmentMarker("Mid2", new Vec3(-0.02, -0.06, 0.01), 0.0005));
+        var upperToMiddle = new Vec3(0.3, 0, 0);
+        var middleToLower = new Vec3(0, -0.2, 0);
+        var model = new BodyModel(
+            [new BodySegment("Upper", upper, RigidTransform.Identity), new BodySegment("Middle", middle, RigidTransform.Identity),
+                new BodySegment("Lower", lower, RigidTransform.Identity)],
+            [new BodyJoint("Upper", "Middle", upperToMiddle, JointInLower, 0.001), new BodyJoint("Middle", "Lower", middleToLower, JointInLower, 0.001)]);
+        string[] names = ["U1", "U2", "U3", "U4", "Mid1", "Mid2", "ML1", "ML2", "ML3", "ML4"];
+        var rigid = new RigidBodySolver(model, names);
+        var skeleton = new SkeletonSolver(rigid);
+        var middleIndex = model.IndexOfSegment("Middle");
+        var lowerIndex = model.IndexOfSegment("Lower");
+        var frame = new Vec3[names.Length];
+        var placedTrials = 0;
+        for (var f = 0; f < ShowFrames; f++)
+        {
+            var (u, m) = Poses(f, upperToMiddle);
+            var bend = Quat.FromAxisAngle(new Vec3(0, 0, 1), 0.5 + (0.3 * Math.Sin(2 * Math.PI * 0.6 * f / Rate)));
+            var lowerRotation = (m.Rotation * bend).Normalized();
+            var l = new RigidTransform(lowerRotation, m.Apply(middleToLower) - lowerRotation.Rotate(JointInLower));
+            for (var k = 0; k < 4; k++)
+            {
+                frame[k] = u.Apply(UpperTemplate[k]);
+                frame[6 + k] = l.Apply(LowerTemplate[k]);
+            }
+            frame[4] = m.Apply(middle[0].LocalPositionMetres);
+            frame[5] = m.Apply(middle[1].LocalPositionMetres);
+            rigid.Solve(frame, [], [], []);
+            skeleton.Solve([]);
+            if (f < 24)
+            {
+                continue; // the relative rotations of a prior-horizon ago
+            }
+            Assert.Equal(SegmentFitQuality.Partial, rigid.Quality[middleIndex]);
+            Assert.True(rigid.TwistObserved[middleIndex]);
+            if (skeleton.TryPlaceTracked(lowerIndex, out var pose))
+            {
+                placedTrials++;
+                Assert.True((pose.Apply(JointInLower) - m.Apply(middleToLower)).Length < 0.005, $"frame {f}: joint off by {(pose.Apply(JointInLower) - m.Apply(middleToLower)).Length * 1000:F1} mm");
+            }
+        }
+        Assert.Equal(ShowFrames - 24, placedTrials);
+    }
 }
