@@ -917,7 +917,7 @@ public sealed class RepairSession
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
             _suspectValid[i] = false;
             ctx.ConfirmedMotion[i] = true;
-            Restart(i, _lastOutput[i].IsValid && _detectDt > 0 ? (z - _lastOutput[i]) / _detectDt : ctx.PredictedVelocity[i]);
+            Restart(i, RestartVelocity(i, z, t));
             return;
         }
         // Two ways a run can end here, both judged by the partners (asked once, only when one of them applies).
@@ -969,6 +969,20 @@ public sealed class RepairSession
     /// chi-squares are compared): a relative test that holds whatever the placement's calibrated uncertainty, which
     /// is wide for a marker whose rigid partners are few or close together.</summary>
     private const double PlaceAcceptDistanceRatio2 = 16;
+
+    /// <summary>The velocity a run ended by the rigid placement restarts with, m/s: from the previous output when it
+    /// followed the marker better than the coasting prediction did (the stages kept it with the limb), else the mean
+    /// since the last accepted measurement, else the prediction's.</summary>
+    private Vec3 RestartVelocity(int i, Vec3 z, double t)
+    {
+        var ctx = _ctx;
+        var last = _lastOutput[i];
+        if (last.IsValid && _detectDt > 0 && (z - last).LengthSquared <= (z - ctx.PredictedPosition[i]).LengthSquared)
+        {
+            return (z - last) / _detectDt;
+        }
+        return t > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i];
+    }
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
     /// at its measurement (within <see cref="PlaceAcceptChiSquare"/>), and its prediction far off (outside the gate, and

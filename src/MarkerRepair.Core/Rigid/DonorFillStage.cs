@@ -428,7 +428,12 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             return false;
         }
         var placed = fit.Pose.Apply(then[i]);
+        // As the gap's own fill would be: never less certain than the gap has been.
         var ratio = ErrorRatio(i, Math.Max(1, _tick - last));
+        if (_inGap[i])
+        {
+            ratio = Math.Max(ratio, _gapRatio[i]);
+        }
         var variance = (2 * measurementVariance) + (ratio * ratio * (DonorVariance(i, pick[..count]) + measurementVariance));
         measuredD2 = (measured - placed).LengthSquared / variance;
         alternativeD2 = (alternative - placed).LengthSquared / variance;

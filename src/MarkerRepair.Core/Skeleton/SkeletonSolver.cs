@@ -262,16 +262,23 @@ internal sealed class SkeletonSolver
         _component[s] = -1;
         _trial = true;
         _trialSegment = s;
-        PlaceComponent(s, int.MaxValue);
-        _trial = false;
-        if (_placed[s])
+        try
         {
-            pose = _pose[s];
+            PlaceComponent(s, int.MaxValue);
+            if (_placed[s])
+            {
+                pose = _pose[s];
+            }
         }
-        _tracked[s] = true;
-        _placed[s] = false;
-        _pose[s] = tracked;
-        _component[s] = -1;
+        finally
+        {
+            // The solver as it was, whatever happened in the trial.
+            _trial = false;
+            _tracked[s] = true;
+            _placed[s] = false;
+            _pose[s] = tracked;
+            _component[s] = -1;
+        }
         return pose.IsValid;
     }
 
@@ -632,7 +639,8 @@ internal sealed class SkeletonSolver
     /// frame: always when its fit observed its whole rotation (three or more markers, or two and a joint centre off
     /// their line); otherwise (a single marker, or two and a prior) only when the centre is within
     /// <see cref="UnrotatedJointMetres"/> of the segment's origin, since the unobserved rotation would swing a farther
-    /// centre anywhere on a sphere of that radius.
+    /// centre anywhere on a sphere of that radius. In a trial placement (<see cref="_trial"/>) an observed rotation
+    /// counts only for a segment fitted to three markers of its own, or one with another neighbour that is.
     /// </summary>
     private bool PinsJoint(int s, Vec3 centre) =>
         (_trial ? _rigid.Quality[s] == SegmentFitQuality.Full || (_rigid.TwistObserved[s] && HasOtherFullNeighbour(s, _trialSegment)) : _rigid.TwistObserved[s])

@@ -168,6 +168,31 @@ public sealed class JumpAcquittalTests
     }
 
     [Fact]
+    public void Place_InARunOfRejections_PlacesFromTheLastTrustedFrame_WithTheUncertaintyOfThatAge()
+    {
+        // The tip spiked at frames 196 to 199 and rejected: at frame 200 it was last trusted at 195, and the stage holds
+        // the positions of that frame for the gap (as a run of rejections is to it). The real tip back fits the
+        // placement; a 50 mm displacement does not; and the same displacement scores less than it would a frame after
+        // a trusted one, since a fill of age 5 is less certain than one of age 1.
+        var scene = new Forearm(12, hand: true);
+        var spike = new Vec3(0, 0.05, 0);
+        var stages = RepairStages.WithDonorFill([], Forearm.Markers, Rate);
+        Run(scene, stages, spike, 196..200, 200, out var events);
+        Assert.Contains(events, e => e.Kind == RepairEventKind.Jump && e.Marker == Tip && e.FrameNumber == 196);
+        Assert.DoesNotContain(events, e => e.Marker == Tip && e.FrameNumber > 196 && e.Kind is RepairEventKind.JumpEnd or RepairEventKind.JumpAcquitted);
+        var geometry = (ISwapGeometry)stages.OfType<DonorFillStage>().Single();
+        var raw = (Vec3[])scene.Measured[200].Clone();
+        var doubt = new bool[Forearm.Markers];
+        Assert.True(geometry.Place(Tip, raw[Tip], raw[Tip] + spike, raw, AllMeasured, doubt, 0.0003 * 0.0003, out var back, out var displaced));
+        Assert.True(back < 11.34, $"the real tip back: chi-square {back:F1}");
+        Assert.True(displaced > 36, $"50 mm off: chi-square {displaced:F1}");
+
+        var fresh = (ISwapGeometry)Learned(scene, 200);
+        Assert.True(fresh.Place(Tip, raw[Tip], raw[Tip] + spike, raw, AllMeasured, doubt, 0.0003 * 0.0003, out _, out var displacedAtAgeOne));
+        Assert.True(displaced < displacedAtAgeOne, $"age 5: {displaced:F1}, age 1: {displacedAtAgeOne:F1}");
+    }
+
+    [Fact]
     public void Place_CannotPlace_WithoutStatistics_OrWithFewerThanThreePartners()
     {
         var scene = new Forearm(9, hand: true);
