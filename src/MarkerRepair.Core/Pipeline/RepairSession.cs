@@ -485,6 +485,15 @@ public sealed class RepairSession
             // (Asked in this loop, the verdict sees this frame's jump flags only for the markers before this one: a
             // partner later in the order that fails its jump test now still counts as evidence.)
             var outside = d2 > gate;
+            if (!outside && _swapGeometry is not null && _runs.RunLength(i) == 0
+                && (ctx.Raw[i] - ctx.PredictedPosition[i]).LengthSquared > delta2 && BothJudgesBackPrediction(i, gate))
+            {
+                // Inside a gate that fast motion widened, but off by more than delta, and both geometric judges back the
+                // prediction: the distances to the steadiest partners, and the placement from the markers that moved
+                // rigidly with it. A spike, which the filter alone would let in (on the tennis serve 30 to 80 mm spikes
+                // of hand and trunk markers at 1 to 1.5 m/s went through).
+                outside = true;
+            }
             var continues = !outside && ContinuesRun(i, floor2);
             var holdRun = !outside && !continues && _runs.RunLength(i) > 0 && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
             if (outside || continues || holdRun)
@@ -983,6 +992,14 @@ public sealed class RepairSession
         }
         return t > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i];
     }
+
+    /// <summary>Marker <paramref name="i"/>'s partners' distances back its prediction against its measurement
+    /// (<see cref="RepairContext.GeometryVerdict"/>), and the markers that moved rigidly with it place it outside the
+    /// gate from the measurement and four times nearer the prediction.</summary>
+    private bool BothJudgesBackPrediction(int i, double gate) =>
+        _ctx.GeometryVerdict(i, _ctx.PredictedPosition[i]) < 0
+        && _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
+        && measured > gate && predicted * PlaceAcceptDistanceRatio2 < measured;
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
     /// at its measurement (within <see cref="PlaceAcceptChiSquare"/>), and its prediction far off (outside the gate, and

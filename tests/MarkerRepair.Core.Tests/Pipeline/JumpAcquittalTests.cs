@@ -274,6 +274,28 @@ public sealed class JumpAcquittalTests
     }
 
     [Theory]
+    [InlineData(6)]
+    [InlineData(8)]
+    [InlineData(12)]
+    public void Spike_InsideTheGate_OfAFastMarker_IsRejectedWhenBothGeometricJudgesSeeIt(int seed)
+    {
+        // The hand cluster's tip swinging 0.8 rad at 1.8 Hz (up to 2.5 m/s): its filter has learned accelerations that
+        // widen its gate, and a 35 mm spike lies inside it. The partners' distances back the prediction against it,
+        // and so does the placement from the markers that move rigidly with it: both, so it is rejected from its first
+        // frame (it was let in, and acquitted back three frames later). (With seeds 4 and 9 of this scene one of the two
+        // cannot tell, and the spike still gets in.)
+        const double size = 0.035;
+        var scene = new Forearm(seed, swing: 0.8, hz: 1.8, hand: true);
+        var spike = new Vec3(0, size, 0);
+        var tip = Run(scene, RepairStages.WithDonorFill([], Forearm.Markers, Rate), spike, 200..203, Frames, out var events);
+        var report = string.Join(" ", events.Where(e => e.Marker == Tip && e.FrameNumber >= 195 && e.FrameNumber < 210).Select(e => $"{e.Kind}@{e.FrameNumber}"));
+        for (var f = 200; f < 203; f++)
+        {
+            Assert.True((tip[f] - scene.Truth[f][Tip]).Length < size / 2, $"frame {f}: tip {(tip[f] - scene.Truth[f][Tip]).Length * 1000:F0} mm off; {report}");
+        }
+    }
+
+    [Theory]
     [InlineData(50.0)]
     [InlineData(120.0)]
     public void SpikeEnd_OnACurve_TheMarkerBackPassesThroughAtOnce(double rate)
