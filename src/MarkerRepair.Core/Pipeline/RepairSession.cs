@@ -545,7 +545,7 @@ public sealed class RepairSession
             if (_doubtful[i]) // the jump test, as the loop above found it
             {
                 if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i])
-                    && (ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0))
+                    && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
                 {
                     // (A marker back on the track it had before a suspicious acceptance is the late jump's, below.)
                     Acquit(i);

@@ -434,7 +434,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         {
             ratio = Math.Max(ratio, _gapRatio[i]);
         }
-        var variance = (2 * measurementVariance) + (ratio * ratio * (DonorVariance(i, pick[..count]) + measurementVariance));
+        // The fill's variance, and the measurement's own.
+        var variance = measurementVariance + FillVariance(i, pick[..count], ratio, measurementVariance);
         measuredD2 = (measured - placed).LengthSquared / variance;
         alternativeD2 = (alternative - placed).LengthSquared / variance;
         return true;
@@ -529,6 +530,11 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         return count;
     }
 
+    /// <summary>A fill's variance per axis, metres squared: the measurement's, plus the calibrated ratio squared times the
+    /// donors' spread (with their measurement variance).</summary>
+    private double FillVariance(int i, ReadOnlySpan<int> donors, double ratio, double measurementVariance) =>
+        measurementVariance + (ratio * ratio * (DonorVariance(i, donors) + measurementVariance));
+
     /// <summary>The donors' spread: the mean variance of their distances to marker <paramref name="i"/>, metres squared.</summary>
     private double DonorVariance(int i, ReadOnlySpan<int> donors)
     {
@@ -571,10 +577,9 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _lastRotation[i] = fit.Pose.Rotation;
         var estimate = fit.Pose.Apply(_ref[baseIndex + i]);
         var age = Math.Max(1, context.FrameNumber - _refFrame[i]);
-        var sigma2 = DonorVariance(i, _pick.AsSpan(0, k)) + measurementVariance;
         // The calibration goes on learning during the gap, but the gap's own uncertainty only grows with its age.
         var ratio = _gapRatio[i] = Math.Max(_gapRatio[i], ErrorRatio(i, age));
-        var sdOut = Math.Sqrt(measurementVariance + (ratio * ratio * sigma2));
+        var sdOut = Math.Sqrt(FillVariance(i, _pick.AsSpan(0, k), ratio, measurementVariance));
         context.OfferEstimate(i, estimate, sdOut, SampleProvenance.RigidBody);
     }
 

@@ -239,7 +239,7 @@ internal sealed class SkeletonSolver
         for (var i = 0; i < _incidentCount[s]; i++)
         {
             var j = _incident[_incidentStart[s] + i];
-            var other = _rigid.JointParent[j] == s ? _rigid.JointChild[j] : _rigid.JointParent[j];
+            var other = OtherSegment(j, s);
             if (!_tracked[other])
             {
                 return false;
@@ -260,7 +260,6 @@ internal sealed class SkeletonSolver
         _tracked[s] = false;
         _prior[s] = prior;
         _component[s] = -1;
-        _trial = true;
         _trialSegment = s;
         try
         {
@@ -273,7 +272,7 @@ internal sealed class SkeletonSolver
         finally
         {
             // The solver as it was, whatever happened in the trial.
-            _trial = false;
+            _trialSegment = -1;
             _tracked[s] = true;
             _placed[s] = false;
             _pose[s] = tracked;
@@ -421,7 +420,7 @@ internal sealed class SkeletonSolver
             for (var i = 0; i < _incidentCount[s]; i++)
             {
                 var j = _incident[_incidentStart[s] + i];
-                var other = _rigid.JointParent[j] == s ? _rigid.JointChild[j] : _rigid.JointParent[j];
+                var other = OtherSegment(j, s);
                 if (!_tracked[other] && _component[other] < 0)
                 {
                     _component[other] = id;
@@ -639,16 +638,24 @@ internal sealed class SkeletonSolver
     /// frame: always when its fit observed its whole rotation (three or more markers, or two and a joint centre off
     /// their line); otherwise (a single marker, or two and a prior) only when the centre is within
     /// <see cref="UnrotatedJointMetres"/> of the segment's origin, since the unobserved rotation would swing a farther
-    /// centre anywhere on a sphere of that radius. In a trial placement (<see cref="_trial"/>) an observed rotation
+    /// centre anywhere on a sphere of that radius. In a trial placement (<see cref="_trialSegment"/>) an observed rotation
     /// counts only for a segment fitted to three markers of its own, or one with another neighbour that is.
     /// </summary>
     private bool PinsJoint(int s, Vec3 centre) =>
-        (_trial ? _rigid.Quality[s] == SegmentFitQuality.Full || (_rigid.TwistObserved[s] && HasOtherFullNeighbour(s, _trialSegment)) : _rigid.TwistObserved[s])
+        (_trialSegment >= 0
+            ? _rigid.Quality[s] == SegmentFitQuality.Full || (_rigid.TwistObserved[s] && HasOtherFullNeighbour(s, _trialSegment))
+            : _rigid.TwistObserved[s])
         || centre.Length <= UnrotatedJointMetres;
 
-
-    /// <summary>The segment under trial while <see cref="_trial"/>.</summary>
+    /// <summary>The segment placed as if hidden by <see cref="TryPlaceTracked"/>, or -1 outside such a trial. In a trial a
+    /// neighbour short of three markers of its own may have observed its twist only through the joint it shares with
+    /// that segment, which a real gap would not give it, so it pins a joint only when another of its neighbours is
+    /// fitted to three markers (whose joint completes its fit without the segment under trial), or when it is itself.</summary>
     private int _trialSegment = -1;
+
+    /// <summary>The segment at the other end of joint <paramref name="joint"/> from segment <paramref name="s"/>.</summary>
+    private int OtherSegment(int joint, int s) =>
+        _rigid.JointParent[joint] == s ? _rigid.JointChild[joint] : _rigid.JointParent[joint];
 
     /// <summary>Segment <paramref name="s"/> has a neighbour other than <paramref name="except"/> fitted to three markers
     /// of its own, whose joint can complete a fit of two markers.</summary>
@@ -657,7 +664,7 @@ internal sealed class SkeletonSolver
         for (var i = 0; i < _incidentCount[s]; i++)
         {
             var j = _incident[_incidentStart[s] + i];
-            var other = _rigid.JointParent[j] == s ? _rigid.JointChild[j] : _rigid.JointParent[j];
+            var other = OtherSegment(j, s);
             if (other != except && _rigid.Quality[other] == SegmentFitQuality.Full)
             {
                 return true;
@@ -665,12 +672,6 @@ internal sealed class SkeletonSolver
         }
         return false;
     }
-
-    /// <summary>Placing a tracked segment as if hidden (<see cref="TryPlaceTracked"/>): a neighbour short of three
-    /// markers of its own may have observed its twist only through the joint it shares with that segment, which a
-    /// real gap would not give it, so it pins a joint only when another of its neighbours is fitted to three markers
-    /// (whose joint completes its fit without the segment under trial), or when it is itself.</summary>
-    private bool _trial;
 
     /// <summary>Largest distance from a joint centre to the origin of a segment whose rotation is not observed for the
     /// segment still to place the joint, metres.</summary>
