@@ -50,6 +50,17 @@ internal sealed class BodySegmentRecord
         FramesTracked++;
     }
 
+    /// <summary>Makes the storage of both tracks' block that holds frame <paramref name="frame"/> (see
+    /// <see cref="FrameSeries{T}.Prepare"/>; callable from another thread than the recorder's).</summary>
+    public void Prepare(int frame)
+    {
+        Rigid.Positions.Prepare(frame);
+        Rigid.Rotations.Prepare(frame);
+        Rigid.MeanErrorMetres.Prepare(frame);
+        Bone.Positions.Prepare(frame);
+        Bone.Rotations.Prepare(frame);
+    }
+
     /// <summary>Records the skeleton pose of frame <paramref name="frame"/> (the bone's origin moved to its joint).</summary>
     public void SetBone(int frame, RigidTransform pose, bool placed)
     {

@@ -15,7 +15,10 @@ namespace MarkerRepair.Core.Pipeline;
 /// continuous sign. With a model learned online the segments may change when a model swaps in: a segment first
 /// seen later gets tracks missing before; its markers and parent are those of the last model that had it.
 /// Allocates when a model swaps in (tracks for new segment names) and, as the tracks fill, a block of storage per
-/// 4096 frames of each (<see cref="FrameSeries{T}"/>); nothing else per frame. Not thread-safe.
+/// 4096 frames of each (<see cref="FrameSeries{T}"/>); nothing else per frame. The current segments' next blocks are
+/// made on a thread-pool thread half a block ahead (<see cref="FrameSeries{T}.Prepare"/>): touching that memory for the
+/// first time cost the session's thread 2.4 s of a one-hour, 13-segment replay, and the second core is idle meanwhile.
+/// Not thread-safe.
 /// </summary>
 internal sealed class BodyTrackRecorder
 {
@@ -31,6 +34,10 @@ internal sealed class BodyTrackRecorder
     private BodyModel? _model;
     private int _version = -1;
     private int _nextId = 1;
+    private Task? _preparing;
+
+    /// <summary>How many frames before a block starts its blocks are made (half a block: 17 s at 120 Hz).</summary>
+    private const int PrepareAheadFrames = FrameSeries<Vec3>.BlockFrames / 2;
 
     /// <summary>Creates a recorder for <paramref name="frames"/> frames beside the tracks <paramref name="existing"/> (the input's).</summary>
     public BodyTrackRecorder(int frames, IReadOnlyList<RigidBodyTrack> existing)
@@ -51,6 +58,9 @@ internal sealed class BodyTrackRecorder
 
     /// <summary>Distinct models seen (each swap of a learned model counts).</summary>
     public int ModelVersions { get; private set; }
+
+    /// <summary>The latest work making blocks ahead, or null (for tests).</summary>
+    internal Task? Preparing => _preparing;
 
     /// <summary>The records, in the order their segment names were first seen.</summary>
     public IReadOnlyList<BodySegmentRecord> Records => _records;
@@ -86,12 +96,37 @@ internal sealed class BodyTrackRecorder
                 record.SetBone(frame, skeleton[s], placed: !isTracked);
             }
         }
+        PrepareAhead(current, frame);
     }
+
+    /// <summary>Half a block before the next block starts, has its storage made for every current segment on another
+    /// thread (unless the previous such work is still running: the writes then allocate as they need).</summary>
+    private void PrepareAhead(BodySegmentRecord[] current, int frame)
+    {
+        var next = frame + PrepareAheadFrames;
+        if ((next & (FrameSeries<Vec3>.BlockFrames - 1)) != 0 || next >= _frames || current.Length == 0 || _preparing is { IsCompleted: false })
+        {
+            return;
+        }
+        _preparing = StartPreparing(current, next);
+    }
+
+    /// <summary>(Apart from <see cref="PrepareAhead"/>, whose every call would otherwise allocate the closure.)</summary>
+    private static Task StartPreparing(BodySegmentRecord[] current, int frame) => Task.Run(() =>
+    {
+        foreach (var record in current)
+        {
+            record.Prepare(frame);
+        }
+    });
 
     /// <summary>Appends the tracks to <paramref name="output"/> (every rigid body, then every bone, in first-seen order) and summarises them.</summary>
     public IReadOnlyList<BodySegmentSummary> Finish(Take output)
     {
         ArgumentNullException.ThrowIfNull(output);
+        // No other thread touches the tracks once they are handed over.
+        _preparing?.GetAwaiter().GetResult();
+        _preparing = null;
         foreach (var r in _records)
         {
             output.RigidBodies.Add(r.Rigid);

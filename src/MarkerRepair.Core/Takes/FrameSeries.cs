@@ -8,7 +8,8 @@ namespace MarkerRepair.Core.Takes;
 /// and a bone track per segment name its online model ever used, and some names live for a part of the take only (the
 /// early models' groupings: 22 names for the 13 segments of <c>markerrepair bench replay</c>'s one-hour take). Stored
 /// whole, those tracks filled 1.1 GB, and memory touched for the first time is slow (about 2.5 ms per MB on the
-/// project's 2-core machine, a page fault per 4 KB): blocks took 0.4 GB of it away. Not thread-safe for writes.
+/// project's 2-core machine, a page fault per 4 KB): blocks took 0.4 GB of it away. Not thread-safe for writes, except
+/// <see cref="Prepare"/>, which another thread may call while one writes (a block is published whole, once).
 /// </summary>
 /// <typeparam name="T">The value type.</typeparam>
 public sealed class FrameSeries<T> : IReadOnlyList<T>
@@ -60,14 +61,30 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
         get
         {
             CheckFrame(frame);
-            var block = _blocks[frame >> BlockShift];
+            var block = Volatile.Read(ref _blocks[frame >> BlockShift]);
             return block is null ? Missing : block[frame & BlockMask];
         }
         set
         {
             CheckFrame(frame);
-            var block = _blocks[frame >> BlockShift] ??= NewBlock();
+            var index = frame >> BlockShift;
+            var block = Volatile.Read(ref _blocks[index]) ?? Publish(index);
             block[frame & BlockMask] = value;
+        }
+    }
+
+    /// <summary>
+    /// Allocates the block that holds frame <paramref name="frame"/> (every value missing) unless it exists, so that the
+    /// first write there finds its memory already touched. Safe to call from another thread than the writer's: a
+    /// repair's recorder has the next blocks made on the second core while the session runs on the first.
+    /// </summary>
+    public void Prepare(int frame)
+    {
+        CheckFrame(frame);
+        var index = frame >> BlockShift;
+        if (Volatile.Read(ref _blocks[index]) is null)
+        {
+            Publish(index);
         }
     }
 
@@ -82,17 +99,17 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
         }
         for (var start = 0; start < frames; start += BlockFrames)
         {
-            var source = _blocks[start >> BlockShift];
+            var source = Volatile.Read(ref _blocks[start >> BlockShift]);
             var count = Math.Min(BlockFrames, frames - start);
             if (source is null)
             {
-                if (target._blocks[start >> BlockShift] is { } stale)
+                if (Volatile.Read(ref target._blocks[start >> BlockShift]) is { } stale)
                 {
                     Array.Fill(stale, target.Missing, 0, count);
                 }
                 continue;
             }
-            var block = target._blocks[start >> BlockShift] ??= target.NewBlock();
+            var block = Volatile.Read(ref target._blocks[start >> BlockShift]) ?? target.Publish(start >> BlockShift);
             Array.Copy(source, block, count);
         }
     }
@@ -108,11 +125,13 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
 
     IEnumerator IEnumerable.GetEnumerator() => GetEnumerator();
 
-    private T[] NewBlock()
+    /// <summary>Makes block <paramref name="index"/>, filled with the missing value, and publishes it; if another thread
+    /// published one first, that one is kept and returned.</summary>
+    private T[] Publish(int index)
     {
         var block = new T[BlockFrames];
         Array.Fill(block, Missing);
-        return block;
+        return Interlocked.CompareExchange(ref _blocks[index], block, null) ?? block;
     }
 
     private void CheckFrame(int frame)

@@ -190,7 +190,8 @@ internal static class MotiveCsvWriter
     }
 
     /// <summary>Rows formatted per chunk on the thread pool; chunks are written in order, so the bytes are those of
-    /// a row-by-row write.</summary>
+    /// a row-by-row write. The stream is written on another thread while the next chunks are formatted (two sets of
+    /// buffers take turns): on a one-hour replay the writes took 2 of the 6 s the output took when they waited their turn.</summary>
     internal const int RowsPerChunk = 4096;
 
     private static void WriteData(Utf8TextWriter w, Take take, double scale, bool parallel)
@@ -204,23 +205,53 @@ internal static class MotiveCsvWriter
         w.Flush();
         var chunks = (frames + RowsPerChunk - 1) / RowsPerChunk;
         var inFlight = Math.Max(2, Environment.ProcessorCount);
-        var buffers = new MemoryStream[inFlight];
-        for (var first = 0; first < chunks; first += inFlight)
+        MemoryStream[][] sets = [new MemoryStream[inFlight], new MemoryStream[inFlight]];
+        Task? writing = null;
+        try
         {
-            var count = Math.Min(inFlight, chunks - first);
-            Parallel.For(0, count, k =>
+            for (var first = 0; first < chunks; first += inFlight)
             {
-                var buffer = buffers[k] ??= new MemoryStream();
-                buffer.SetLength(0);
-                var chunkWriter = new Utf8TextWriter(buffer);
-                var start = (first + k) * RowsPerChunk;
-                WriteRows(chunkWriter, take, scale, start, Math.Min(frames, start + RowsPerChunk));
-                chunkWriter.Flush();
-            });
-            for (var k = 0; k < count; k++)
-            {
-                w.WriteBytes(buffers[k].GetBuffer().AsSpan(0, (int)buffers[k].Length));
+                var count = Math.Min(inFlight, chunks - first);
+                // The set written two batches ago: its write was awaited before the last one started.
+                var buffers = sets[first / inFlight & 1];
+                Parallel.For(0, count, k =>
+                {
+                    var buffer = buffers[k] ??= new MemoryStream();
+                    buffer.SetLength(0);
+                    var chunkWriter = new Utf8TextWriter(buffer);
+                    var start = (first + k) * RowsPerChunk;
+                    WriteRows(chunkWriter, take, scale, start, Math.Min(frames, start + RowsPerChunk));
+                    chunkWriter.Flush();
+                });
+                writing?.GetAwaiter().GetResult();
+                writing = null;
+                writing = Task.Run(() => WriteBuffers(w, buffers, count));
             }
+            writing?.GetAwaiter().GetResult();
+            writing = null;
+        }
+        finally
+        {
+            // Formatting failed: let the write in flight end before the caller closes the stream (its own error,
+            // if any, is secondary to the one already on its way).
+            if (writing is not null)
+            {
+                try
+                {
+                    writing.Wait();
+                }
+                catch (AggregateException)
+                {
+                }
+            }
+        }
+    }
+
+    private static void WriteBuffers(Utf8TextWriter w, MemoryStream[] buffers, int count)
+    {
+        for (var k = 0; k < count; k++)
+        {
+            w.WriteBytes(buffers[k].GetBuffer().AsSpan(0, (int)buffers[k].Length));
         }
     }
 

@@ -511,6 +511,41 @@ public sealed class BodyTrackRecorderTests
     }
 
     [Fact]
+    public async Task Record_HalfABlockBeforeTheNextBlock_HasItsStorageMadeAhead()
+    {
+        const int block = FrameSeries<Vec3>.BlockFrames;
+        var take = CalibratedFigure.Figure.MakeTake(seconds: (block + 10) / 120.0, rateHz: 120, noiseSdMetres: 0.0005, gapFraction: 0, seed: 9);
+        var session = new RepairSession(take.MarkerNames, take.FrameRateHz, RepairOptions.Default, RepairStages.ForLayout(take.MarkerNames, take.FrameRateHz, Model));
+        var recorder = new BodyTrackRecorder(take.FrameCount, []);
+        var frame = session.CreateFrame(0);
+        for (var f = 0; f < block; f++)
+        {
+            frame.FrameNumber = f;
+            for (var m = 0; m < take.MarkerCount; m++)
+            {
+                frame.SetMeasured(m, take.Get(f, m));
+            }
+            session.Process(frame);
+            recorder.Record(session.BodyPoses!, f);
+            if (f == block / 2 - 1)
+            {
+                Assert.Null(recorder.Preparing);
+            }
+        }
+        Assert.NotNull(recorder.Preparing);
+        await recorder.Preparing!;
+        // Frame block (the second block's first) is not recorded yet, and its storage is there for every segment.
+        Assert.All(recorder.Records, r =>
+        {
+            Assert.Equal(2, r.Rigid.Positions.AllocatedBlocks);
+            Assert.Equal(2, r.Bone.Rotations.AllocatedBlocks);
+            Assert.False(r.Rigid.Positions[block].IsValid);
+        });
+        var summaries = recorder.Finish(take.Clone());
+        Assert.All(summaries, s => Assert.Equal(block, s.FramesTracked + s.FramesPlaced));
+    }
+
+    [Fact]
     public void ErrorStatistics_GiveTheMeanAndTheNearestRank95thPercentileInMillimetres()
     {
         var errors = new float[40];

@@ -70,4 +70,51 @@ public sealed class FrameSeriesTests
         Assert.Equal(1f, target[3]);
         Assert.True(float.IsNaN(target[Block + 7]));
     }
+
+    [Fact]
+    public void Prepare_AllocatesTheBlockOfAFrame_EveryValueMissing()
+    {
+        var series = new FrameSeries<Quat>(3 * Block, Quat.Missing);
+        series.Prepare(Block + 5);
+        series.Prepare(Block + 6);
+        Assert.Equal(1, series.AllocatedBlocks);
+        Assert.All(series, q => Assert.False(q.IsValid));
+        series[Block] = Quat.Identity;
+        Assert.Equal(1, series.AllocatedBlocks);
+        Assert.Equal(Quat.Identity, series[Block]);
+        Assert.Throws<ArgumentOutOfRangeException>(() => series.Prepare(3 * Block));
+    }
+
+    [Fact]
+    public void Prepare_FromAnotherThreadWhileOneWrites_LosesNoWrite()
+    {
+        const int blocks = 48;
+        for (var round = 0; round < 4; round++)
+        {
+            var series = new FrameSeries<float>(blocks * Block, float.NaN);
+            using var start = new Barrier(2);
+            // The preparing thread races the writer from the far end and from the near end in turn.
+            var order = round % 2;
+            var preparer = new Thread(() =>
+            {
+                start.SignalAndWait();
+                for (var b = 0; b < blocks; b++)
+                {
+                    series.Prepare((order == 0 ? b : blocks - 1 - b) * Block + b);
+                }
+            });
+            preparer.Start();
+            start.SignalAndWait();
+            for (var f = 0; f < series.Length; f++)
+            {
+                series[f] = f;
+            }
+            preparer.Join();
+            Assert.Equal(blocks, series.AllocatedBlocks);
+            for (var f = 0; f < series.Length; f++)
+            {
+                Assert.Equal(f, series[f]);
+            }
+        }
+    }
 }

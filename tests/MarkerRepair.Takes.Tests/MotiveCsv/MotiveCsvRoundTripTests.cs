@@ -35,6 +35,35 @@ public sealed class MotiveCsvRoundTripTests
         TestTakes.AssertSameMarkers(take, back, Tolerance(LengthUnit.Millimetres));
     }
 
+    [Fact]
+    public void Write_AStreamThatFailsMidway_ThrowsItsOwnError()
+    {
+        // The rows are written on another thread than the one formatting the next ones: its error comes out as it was.
+        var take = TestTakes.Random(6 * MotiveCsvWriter.RowsPerChunk, 5, 3, gapFraction: 0.1, bodies: true);
+        using var failing = new FailingStream(failAfterBytes: 3 << 20);
+        var error = Assert.Throws<IOException>(() => MotiveCsvWriter.Write(take, failing, null, parallel: true));
+        Assert.Equal(FailingStream.Message, error.Message);
+        Assert.True(failing.Length >= 3 << 20);
+    }
+
+    /// <summary>A stream that takes writes until it holds <c>failAfterBytes</c>, then throws (a full disk).</summary>
+    private sealed class FailingStream(long failAfterBytes) : MemoryStream
+    {
+        public const string Message = "No space left on device";
+
+        public override void Write(byte[] buffer, int offset, int count)
+        {
+            if (Length >= failAfterBytes)
+            {
+                throw new IOException(Message);
+            }
+            base.Write(buffer, offset, count);
+        }
+
+        // (MemoryStream's span overload, in a derived type, comes back to the array one.)
+        public override void Write(ReadOnlySpan<byte> buffer) => Write(buffer.ToArray(), 0, buffer.Length);
+    }
+
     [Theory]
     [InlineData(LengthUnit.Millimetres, 1)]
     [InlineData(LengthUnit.Metres, 2)]
