@@ -2,6 +2,7 @@ using System.Globalization;
 using System.Text.Json;
 using MarkerRepair.Core.Geometry;
 using MarkerRepair.Core.Pipeline;
+using MarkerRepair.Core.Takes;
 using MarkerRepair.Takes;
 using MarkerRepair.Tests;
 
@@ -109,6 +110,30 @@ public sealed class RealTakeAccuracyTests
             Assert.True(result.Output.Get(f, elbow) == truth.Get(f, elbow), $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + elbow]}, {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
         }
         Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == elbow && e.FrameNumber == truth.FrameNumber(370));
+    }
+
+    [Fact]
+    public void TennisServe_SpikeOnTheSlowThigh_IsHeldOffWhileTheRigidPartnersPlaceTheMarkerElsewhere()
+    {
+        // RTHI displaced by 36 mm for 7 frames (409 to 415) at 0.1 m/s. The first frame is outside the gate; on the third
+        // the coasting prediction's uncertainty has grown enough to let the spike in, and the partners' distances cannot
+        // tell. The rigid placement can (chi-square 55 for the measurement, 6 for the prediction): the run goes on. (From
+        // the fourth frame the placement, less sure at that age, no longer tells either, and the spike goes through.)
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var thigh = take.IndexOf("Derrick:RTHI");
+        var offset = new Vec3(0.0318, 0.0111, 0.0118);
+        for (var f = 409; f < 416; f++)
+        {
+            take.Set(f, thigh, truth.Get(f, thigh) + offset);
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        for (var f = 409; f < 412; f++)
+        {
+            var error = (result.Output.Get(f, thigh) - truth.Get(f, thigh)).Length;
+            Assert.True(error < 0.01, $"frame {f}: {error * 1000:F1} mm off");
+            Assert.Equal(SampleProvenance.Corrected, result.Output.Provenance![(f * take.MarkerCount) + thigh]);
+        }
     }
 
     [Fact]

@@ -495,7 +495,8 @@ public sealed class RepairSession
                 outside = true;
             }
             var continues = !outside && ContinuesRun(i, floor2);
-            var holdRun = !outside && !continues && _runs.RunLength(i) > 0 && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0;
+            var holdRun = !outside && !continues && _runs.RunLength(i) > 0
+                && (ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) < 0 || (_swapGeometry is not null && PlacementHoldsRun(i)));
             if (outside || continues || holdRun)
             {
                 // Outside the gate: a swap candidate, and a jump if the paper's test and the floor agree.
@@ -1000,6 +1001,15 @@ public sealed class RepairSession
         _ctx.GeometryVerdict(i, _ctx.PredictedPosition[i]) < 0
         && _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
         && measured > gate && predicted * PlaceAcceptDistanceRatio2 < measured;
+
+    /// <summary>During a run of rejections, inside the gate: the markers that moved rigidly with marker <paramref name="i"/>
+    /// since its last trusted frame place it outside the gate from its measurement, and nearer its prediction than its
+    /// measurement. The spike goes on: the prediction's uncertainty grew while it coasted, enough to let the spike in
+    /// (on the tennis serve a 36 mm spike of the slow `RTHI` was inside the gate on its third frame, its placement
+    /// 55 against the prediction's 6, while the partners' distances could not tell).</summary>
+    private bool PlacementHoldsRun(int i) =>
+        _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
+        && measured > Options.InnovationGateChiSquare && measured > predicted;
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
     /// at its measurement (within <see cref="PlaceAcceptChiSquare"/>), and its prediction far off (outside the gate, and
