@@ -137,6 +137,33 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
+    public void TennisServe_SwapThatEndedEarlyAtImpact_LabelsAreRightAgainWhenTheMarkersComeBack()
+    {
+        // RFIN and RWRA exchanged from frame 738 to 814. At the racket's impact (744, 12 m/s, where the take's own wrist
+        // markers glitch) the swap is taken to have ended, and the exchanged labels pass for 71 frames: the donors'
+        // 2 s of distances learn them. When the real labels come back at 815, that was taken for a new swap and kept to
+        // the end of the take; the distances of the last 20 s back the real labels and veto it.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var finger = take.IndexOf("Derrick:RFIN");
+        var wrist = take.IndexOf("Derrick:RWRA");
+        for (var f = 738; f < 815; f++)
+        {
+            take.Set(f, finger, truth.Get(f, wrist));
+            take.Set(f, wrist, truth.Get(f, finger));
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        foreach (var m in new[] { finger, wrist })
+        {
+            for (var f = 815; f < take.FrameCount; f++)
+            {
+                var error = (result.Output.Get(f, m) - truth.Get(f, m)).Length;
+                Assert.True(error < 0.001 || !truth.Get(f, m).IsValid, $"{take.MarkerNames[m]} frame {f}: {error * 1000:F1} mm off");
+            }
+        }
+    }
+
+    [Fact]
     public void TennisServe_Seed3_UndoesTheWristPairsSwaps_WhichOnlyTheirSideTells()
     {
         // With seed 3 two swaps exchange RWRA and RWRB, the wrist markers either side of the forearm: mirror images, so

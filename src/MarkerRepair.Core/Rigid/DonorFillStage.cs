@@ -43,6 +43,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private readonly int _k;
     private readonly DonorFillOptions _options;
     private readonly PairDistanceStats _pairs;
+    private readonly PairDistanceStats _labelPairs;
     private readonly PairChirality _chirality;
     private readonly bool[] _clean;
     private readonly bool[] _unswapped;
@@ -100,6 +101,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         _k = _options.Donors;
         _shadowEvery = (int)Math.Clamp(Math.Round(frameRateHz / _options.ShadowRateHz), 2, int.MaxValue / 2);
         _pairs = new PairDistanceStats(markerCount, frameRateHz, _options.WindowSeconds, _options.PairSampleRateHz);
+        _labelPairs = new PairDistanceStats(markerCount, frameRateHz, LabelWindowSeconds, LabelPairSampleRateHz);
         _chirality = new PairChirality(markerCount, _pairs, frameRateHz);
         _clean = new bool[_n];
         _unswapped = new bool[_n];
@@ -249,6 +251,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         // Not from measurements a running swap exchanged: the statistics would learn the session's labelling within a
         // second, and a wrong exchange could no longer be vetoed (on the tennis serve one lasted 231 frames).
         _pairs.Update(raw, _unswapped);
+        _labelPairs.Update(raw, _unswapped);
         var previous = (int)((_tick + RingFrames - 1) % RingFrames) * n;
         _chirality.Update(raw, _clean, _tick > 0 ? _ring.AsSpan(previous, n) : default);
         _tick++;
@@ -258,6 +261,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     public void Reset()
     {
         _pairs.Reset();
+        _labelPairs.Reset();
         _chirality.Reset();
         Array.Clear(_trusted);
         Array.Fill(_ring, Vec3.Missing);
@@ -323,26 +327,41 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     /// <inheritdoc />
     int ISwapGeometry.Judge(int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status, ReadOnlySpan<bool> doubtful)
     {
-        var own = 0.0;
-        var exchanged = 0.0;
-        var partners = 0;
-        Score(i, raw[i], raw[j], j, raw, status, doubtful, ref own, ref exchanged, ref partners);
-        Score(j, raw[j], raw[i], i, raw, status, doubtful, ref own, ref exchanged, ref partners);
-        var verdict = 0;
-        if (partners >= SwapJudgePartners)
+        var verdict = JudgeBy(_pairs, SwapJudgeMinError, i, j, raw, status, doubtful);
+        if (verdict >= 0 && JudgeBy(_labelPairs, LabelJudgeMinError, i, j, raw, status, doubtful) < 0)
         {
-            if (SwapJudgeSourceRatio * own <= exchanged && exchanged >= SwapJudgeMinError * partners)
-            {
-                verdict = -1;
-            }
-            else if (SwapJudgeRatio * exchanged <= own && own >= SwapJudgeMinError * partners)
-            {
-                verdict = 1;
-            }
+            // The distances of the last 20 s back the source's labels. The recent ones learn whatever labelling the
+            // measurements had over 2 s: a swap missed (or ended too early) for that long made them back the exchanged
+            // labels, and the real markers' return was then taken for a swap, kept to the end of the take (on the
+            // tennis serve seeds 6, 9 and 11 of the swap scenario, 556, 1395 and 574 clean measurements changed).
+            verdict = -1;
         }
         // The distances cannot tell a mirror-symmetric pair's labellings apart (the two wrist markers either side of the
         // forearm); the side each marker sits on can.
         return verdict != 0 ? verdict : _chirality.Judge(i, j, raw, status, doubtful);
+    }
+
+    /// <summary>Which labelling of markers <paramref name="i"/> and <paramref name="j"/> the distances of
+    /// <paramref name="stats"/> back: -1 the source's (their measurements as they came), 1 the exchanged, 0 neither;
+    /// <paramref name="minError"/> is the least mean squared normalised distance error per partner a losing labelling
+    /// must show.</summary>
+    private int JudgeBy(PairDistanceStats stats, double minError, int i, int j, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
+        ReadOnlySpan<bool> doubtful)
+    {
+        var own = 0.0;
+        var exchanged = 0.0;
+        var partners = 0;
+        Score(stats, i, raw[i], raw[j], j, raw, status, doubtful, ref own, ref exchanged, ref partners);
+        Score(stats, j, raw[j], raw[i], i, raw, status, doubtful, ref own, ref exchanged, ref partners);
+        if (partners < SwapJudgePartners)
+        {
+            return 0;
+        }
+        if (SwapJudgeSourceRatio * own <= exchanged && exchanged >= minError * partners)
+        {
+            return -1;
+        }
+        return SwapJudgeRatio * exchanged <= own && own >= minError * partners ? 1 : 0;
     }
 
     /// <inheritdoc />
@@ -351,7 +370,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         var own = 0.0;
         var other = 0.0;
         var partners = 0;
-        Score(i, measured, predicted, i, raw, status, doubtful, ref own, ref other, ref partners);
+        Score(_pairs, i, measured, predicted, i, raw, status, doubtful, ref own, ref other, ref partners);
         if (partners < PreferPartners)
         {
             return 0;
@@ -448,7 +467,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     /// <summary>Adds, over marker <paramref name="i"/>'s best-ranked partners measured in this frame (the lowest
     /// spread of their distance to it), the squared normalised distance errors (capped) of the source's position
     /// <paramref name="source"/> and of the exchanged one.</summary>
-    private void Score(int i, Vec3 source, Vec3 exchange, int other, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
+    private void Score(PairDistanceStats stats, int i, Vec3 source, Vec3 exchange, int other, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
         ReadOnlySpan<bool> doubtful, ref double own, ref double exchanged, ref int partners)
     {
         if (!source.IsValid || !exchange.IsValid)
@@ -464,7 +483,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             {
                 continue;
             }
-            var sd = _pairs.Sd(i, p);
+            var sd = stats.Sd(i, p);
             if (sd <= SwapJudgeMaxSdMetres)
             {
                 count = InsertRanked(best, bestSd, count, p, sd);
@@ -473,7 +492,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         for (var k = 0; k < count; k++)
         {
             var p = best[k];
-            var mean = _pairs.Mean(i, p);
+            var mean = stats.Mean(i, p);
             var scale = bestSd[k] + SwapJudgeSdFloorMetres;
             var zo = ((source - raw[p]).Length - mean) / scale;
             var ze = ((exchange - raw[p]).Length - mean) / scale;
@@ -482,6 +501,18 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
             partners++;
         }
     }
+
+    /// <summary>The memory of the distances that keep the labels (a second opinion for the swap judge), seconds: ten
+    /// times the donors' window, so that a missed swap of a few seconds cannot rewrite it.</summary>
+    internal const double LabelWindowSeconds = 20;
+
+    /// <summary>How often each pair is sampled for those distances, Hz.</summary>
+    internal const double LabelPairSampleRateHz = 10;
+
+    /// <summary>The least mean squared normalised distance error per partner for a labelling to lose by those distances:
+    /// half of <see cref="SwapJudgeMinError"/>, as 20 s of motion spread every pair's distance more than 2 s do (with 4,
+    /// the tennis serve's swap scenario at seed 9 kept 1387 changed measurements instead of 320).</summary>
+    internal const double LabelJudgeMinError = 2;
 
     /// <summary>Partners per marker the swap judge scores: the lowest spread of their distance to it.</summary>
     internal const int SwapJudgeRanked = 4;
