@@ -92,15 +92,7 @@ public sealed class RealTakeAccuracyTests
         // prediction coasts 140 mm and more off the elbow while the spike is held off, so the real marker back is
         // further from it than the spike was, and its distances to its partners cannot tell. The markers that moved
         // rigidly with it place it at the measurement: the spike ends at once (it was rejected for 7 more frames).
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var elbow = take.IndexOf("Derrick:RELB");
-        var offset = new Vec3(0.0195, 0.0466, 0.0518);
-        for (var f = 366; f < 370; f++)
-        {
-            take.Set(f, elbow, truth.Get(f, elbow) + offset);
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, take, elbow, result) = RepairTennisSpike("Derrick:RELB", 366, 370, new Vec3(0.0195, 0.0466, 0.0518));
         for (var f = 366; f < 370; f++)
         {
             Assert.True((result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length < 0.03, $"frame {f}: {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
@@ -119,21 +111,27 @@ public sealed class RealTakeAccuracyTests
         // the coasting prediction's uncertainty has grown enough to let the spike in, and the partners' distances cannot
         // tell. The rigid placement can (chi-square 55 for the measurement, 6 for the prediction): the run goes on. (From
         // the fourth frame the placement, less sure at that age, no longer tells either, and the spike goes through.)
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var thigh = take.IndexOf("Derrick:RTHI");
-        var offset = new Vec3(0.0318, 0.0111, 0.0118);
-        for (var f = 409; f < 416; f++)
-        {
-            take.Set(f, thigh, truth.Get(f, thigh) + offset);
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, take, thigh, result) = RepairTennisSpike("Derrick:RTHI", 409, 416, new Vec3(0.0318, 0.0111, 0.0118));
         for (var f = 409; f < 412; f++)
         {
             var error = (result.Output.Get(f, thigh) - truth.Get(f, thigh)).Length;
             Assert.True(error < 0.01, $"frame {f}: {error * 1000:F1} mm off");
             Assert.Equal(SampleProvenance.Corrected, result.Output.Provenance![(f * take.MarkerCount) + thigh]);
         }
+    }
+
+    /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame
+    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
+    private static (Take Truth, Take Take, int Marker, RepairResult Result) RepairTennisSpike(string marker, int from, int to, Vec3 offset)
+    {
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var index = take.IndexOf(marker);
+        for (var f = from; f < to; f++)
+        {
+            take.Set(f, index, truth.Get(f, index) + offset);
+        }
+        return (truth, take, index, TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null)));
     }
 
     [Fact]
