@@ -15,10 +15,11 @@ namespace MarkerRepair.Core.Pipeline;
 /// continuous sign. With a model learned online the segments may change when a model swaps in: a segment first
 /// seen later gets tracks missing before; its markers and parent are those of the last model that had it.
 /// Allocates when a model swaps in (tracks for new segment names) and, as the tracks fill, a block of storage per
-/// 4096 frames of each (<see cref="FrameSeries{T}"/>); nothing else per frame. The current segments' next blocks are
-/// made on a thread-pool thread half a block ahead (<see cref="FrameSeries{T}.Prepare"/>): touching that memory for the
-/// first time cost the session's thread 2.4 s of a one-hour, 13-segment replay, and the second core is idle meanwhile.
-/// Not thread-safe.
+/// 4096 frames of each (<see cref="FrameSeries{T}"/>). The current segments' next blocks are made on a thread-pool
+/// thread half a block ahead (<see cref="FrameSeries{T}.Prepare"/>): touching that memory for the first time cost the
+/// session's thread 2.4 s of a one-hour, 13-segment replay, and the second core is idle meanwhile. That takes a task
+/// and its closure per 4096 frames, and the blocks of a segment's rigid-body track even where it is not tracked then;
+/// nothing else is allocated per frame. Not thread-safe.
 /// </summary>
 internal sealed class BodyTrackRecorder
 {
@@ -107,6 +108,11 @@ internal sealed class BodyTrackRecorder
         if ((next & (FrameSeries<Vec3>.BlockFrames - 1)) != 0 || next >= _frames || current.Length == 0 || _preparing is { IsCompleted: false })
         {
             return;
+        }
+        if (_preparing is { IsFaulted: true } failed)
+        {
+            // (Out of memory, in practice: said here rather than lost with the task.)
+            failed.GetAwaiter().GetResult();
         }
         _preparing = StartPreparing(current, next);
     }

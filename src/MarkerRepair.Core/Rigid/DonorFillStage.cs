@@ -503,7 +503,8 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     }
 
     /// <summary>The memory of the distances that keep the labels (a second opinion for the swap judge), seconds: ten
-    /// times the donors' window, so that a missed swap of a few seconds cannot rewrite it.</summary>
+    /// times the donors' default window (<see cref="DonorFillOptions.WindowSeconds"/>), so that a missed swap of a few
+    /// seconds cannot rewrite it.</summary>
     internal const double LabelWindowSeconds = 20;
 
     /// <summary>How often each pair is sampled for those distances, Hz.</summary>

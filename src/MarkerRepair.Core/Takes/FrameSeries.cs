@@ -3,8 +3,9 @@ using System.Collections;
 namespace MarkerRepair.Core.Takes;
 
 /// <summary>
-/// One value per frame, stored in blocks of <see cref="BlockFrames"/> frames that are allocated on their first write:
-/// a frame never written reads as the series' missing value and costs no memory. A repair's output holds a rigid-body
+/// One value per frame, stored in blocks of <see cref="BlockFrames"/> frames that are allocated on their first write (or
+/// made ahead of it by <see cref="Prepare"/>): a block never written nor prepared reads as the series' missing value and
+/// costs no memory. A repair's output holds a rigid-body
 /// and a bone track per segment name its online model ever used, and some names live for a part of the take only (the
 /// early models' groupings: 22 names for the 13 segments of <c>markerrepair bench replay</c>'s one-hour take). Stored
 /// whole, those tracks filled 1.1 GB, and memory touched for the first time is slow (about 2.5 ms per MB on the
@@ -89,7 +90,8 @@ public sealed class FrameSeries<T> : IReadOnlyList<T>
     }
 
     /// <summary>Copies the first <paramref name="frames"/> frames into <paramref name="target"/>: afterwards they read there
-    /// as they read here (blocks never written here stay unallocated there, or are reset to missing if there they were).</summary>
+    /// as they read here (blocks never allocated here stay unallocated there, or are reset to missing if there they were;
+    /// a block prepared here but never written is copied as it is, every value missing).</summary>
     public void CopyTo(FrameSeries<T> target, int frames)
     {
         ArgumentNullException.ThrowIfNull(target);

@@ -213,16 +213,24 @@ internal static class MotiveCsvWriter
             {
                 var count = Math.Min(inFlight, chunks - first);
                 // The set written two batches ago: its write was awaited before the last one started.
-                var buffers = sets[first / inFlight & 1];
-                Parallel.For(0, count, k =>
+                var buffers = sets[(first / inFlight) & 1];
+                try
                 {
-                    var buffer = buffers[k] ??= new MemoryStream();
-                    buffer.SetLength(0);
-                    var chunkWriter = new Utf8TextWriter(buffer);
-                    var start = (first + k) * RowsPerChunk;
-                    WriteRows(chunkWriter, take, scale, start, Math.Min(frames, start + RowsPerChunk));
-                    chunkWriter.Flush();
-                });
+                    Parallel.For(0, count, k =>
+                    {
+                        var buffer = buffers[k] ??= new MemoryStream();
+                        buffer.SetLength(0);
+                        var chunkWriter = new Utf8TextWriter(buffer);
+                        var start = (first + k) * RowsPerChunk;
+                        WriteRows(chunkWriter, take, scale, start, Math.Min(frames, start + RowsPerChunk));
+                        chunkWriter.Flush();
+                    });
+                }
+                catch (AggregateException e) when (e.InnerExceptions.Count == 1)
+                {
+                    // The formatting's own error, as a row-by-row write would have thrown it.
+                    System.Runtime.ExceptionServices.ExceptionDispatchInfo.Capture(e.InnerExceptions[0]).Throw();
+                }
                 writing?.GetAwaiter().GetResult();
                 writing = null;
                 writing = Task.Run(() => WriteBuffers(w, buffers, count));

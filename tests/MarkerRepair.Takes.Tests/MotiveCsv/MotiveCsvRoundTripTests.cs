@@ -40,10 +40,14 @@ public sealed class MotiveCsvRoundTripTests
     {
         // The rows are written on another thread than the one formatting the next ones: its error comes out as it was.
         var take = TestTakes.Random(6 * MotiveCsvWriter.RowsPerChunk, 5, 3, gapFraction: 0.1, bodies: true);
+        using var whole = new MemoryStream();
+        MotiveCsvWriter.Write(take, whole, null, parallel: true);
         using var failing = new FailingStream(failAfterBytes: 3 << 20);
         var error = Assert.Throws<IOException>(() => MotiveCsvWriter.Write(take, failing, null, parallel: true));
         Assert.Equal(FailingStream.Message, error.Message);
-        Assert.True(failing.Length >= 3 << 20);
+        // It failed midway, and no write of it is still running once it has thrown.
+        Assert.InRange(failing.Length, 3 << 20, whole.Length - 1);
+        Assert.Equal(0, failing.WritesInFlight);
     }
 
     /// <summary>A stream that takes writes until it holds <c>failAfterBytes</c>, then throws (a full disk).</summary>
@@ -51,13 +55,28 @@ public sealed class MotiveCsvRoundTripTests
     {
         public const string Message = "No space left on device";
 
+        private int _inFlight;
+
+        /// <summary>Writes running now.</summary>
+        public int WritesInFlight => Volatile.Read(ref _inFlight);
+
         public override void Write(byte[] buffer, int offset, int count)
         {
-            if (Length >= failAfterBytes)
+            Interlocked.Increment(ref _inFlight);
+            try
             {
-                throw new IOException(Message);
+                // Long enough that a write left running would still be inside when the caller has its error.
+                Thread.Sleep(1);
+                if (Length >= failAfterBytes)
+                {
+                    throw new IOException(Message);
+                }
+                base.Write(buffer, offset, count);
             }
-            base.Write(buffer, offset, count);
+            finally
+            {
+                Interlocked.Decrement(ref _inFlight);
+            }
         }
 
         // (MemoryStream's span overload, in a derived type, comes back to the array one.)
