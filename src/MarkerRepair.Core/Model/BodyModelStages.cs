@@ -27,5 +27,26 @@ public static class BodyModelStages
     /// looks at future frames).
     /// </summary>
     public static Func<Take, IReadOnlyList<IFrameStage>> ForTake(BodyModel? model, RigidBodyStageOptions? options = null, CalibrationOptions? calibration = null) =>
-        take => Create(model ?? BodyModel.Calibrate(take, calibration), take.MarkerNames, options);
+        take => model is not null ? Create(model, take.MarkerNames, options) : CalibratedOrNone(take, options, calibration);
+
+    /// <summary>The stages of a model calibrated on the whole take, or none when the take gives no model: no marker or no
+    /// frame (a Motive export of rigid bodies only), or no rigid group in it. The repair then goes on with the filter (and
+    /// the donor fills), as realtime does until its online calibration finds a model.</summary>
+    private static IReadOnlyList<IFrameStage> CalibratedOrNone(Take take, RigidBodyStageOptions? options, CalibrationOptions? calibration)
+    {
+        if (take.FrameCount == 0 || take.MarkerCount == 0)
+        {
+            return [];
+        }
+        BodyModel model;
+        try
+        {
+            model = BodyModel.Calibrate(take, calibration);
+        }
+        catch (BodyModelException)
+        {
+            return [];
+        }
+        return model.Segments.Count == 0 ? [] : Create(model, take.MarkerNames, options);
+    }
 }

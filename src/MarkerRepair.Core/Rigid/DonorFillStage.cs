@@ -621,6 +621,13 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         var slot = (int)(_tick % ShadowRing);
         _shadowTick[slot] = -1;
         var n = _n;
+        // A marker has n - 1 possible donors, and its row of the ranking n slots: a layout of fewer than four markers
+        // has no shadow (nor a fill) to make (with two or three a row of Donors slots ran past the table's end).
+        var capacity = Math.Min(_k, n - 1);
+        if (capacity < 3)
+        {
+            return;
+        }
         for (var tries = 0; tries < n; tries++)
         {
             var c = _shadowCursor;
@@ -642,7 +649,7 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
                 var sd = _pairs.Sd(c, j);
                 if (!double.IsNaN(sd))
                 {
-                    picked = InsertRanked(_order.AsSpan(at0, _k), _orderSd.AsSpan(at0, _k), picked, j, sd);
+                    picked = InsertRanked(_order.AsSpan(at0, capacity), _orderSd.AsSpan(at0, capacity), picked, j, sd);
                 }
             }
             if (picked < 3)

@@ -250,6 +250,54 @@ public sealed class TakeRepairerTests
     }
 
     [Theory]
+    [InlineData(0, RepairMode.Realtime)]
+    [InlineData(0, RepairMode.Offline)]
+    [InlineData(1, RepairMode.Realtime)]
+    [InlineData(1, RepairMode.Offline)]
+    [InlineData(2, RepairMode.Realtime)]
+    [InlineData(2, RepairMode.Offline)]
+    [InlineData(3, RepairMode.Realtime)]
+    [InlineData(3, RepairMode.Offline)]
+    [InlineData(4, RepairMode.Realtime)]
+    public void Repair_TakesOfFewMarkers_WithTheCommandsStages_KeepEveryMeasurement(int markers, RepairMode mode)
+    {
+        // Fewer markers than the donor fill's four donors (its ranking ran past its table with two or three), and none at
+        // all (a Motive export of rigid bodies only, which offline could not calibrate a model from).
+        var names = Enumerable.Range(0, markers).Select(m => $"m{m}").ToArray();
+        var take = new Take(100, 1, names, 600);
+        for (var f = 0; f < take.FrameCount; f++)
+        {
+            for (var m = 0; m < markers; m++)
+            {
+                var a = (0.02 * f) + m;
+                take.Set(f, m, new Vec3((0.1 * m) + (0.05 * Math.Sin(a)), 1.0 + (0.02 * m), 0.05 * Math.Cos(a)));
+            }
+        }
+        if (markers > 0)
+        {
+            for (var f = 300; f < 320; f++)
+            {
+                take.Set(f, 0, Vec3.Missing);
+            }
+        }
+        var input = take.Clone();
+        var result = TakeRepairer.Repair(take, RepairOptions.Default with { Mode = mode }, null, RepairStages.ForTake(mode, null));
+        Assert.Equal(input.FrameCount, result.Output.FrameCount);
+        for (var i = 0; i < input.Positions.Length; i++)
+        {
+            if (input.Positions[i].IsValid)
+            {
+                Assert.Equal(input.Positions[i], result.Output.Positions[i]);
+            }
+        }
+        if (markers > 0)
+        {
+            // The gap is bridged, by the filter at least.
+            Assert.True(result.Output.Get(305, 0).IsValid);
+        }
+    }
+
+    [Theory]
     [InlineData(nameof(RepairOptions.MaxGapFrames))]
     [InlineData(nameof(RepairOptions.MeasurementVarianceMm2))]
     [InlineData(nameof(RepairOptions.ReacquireFrames))]
