@@ -79,6 +79,28 @@ public sealed class SynthRepairEvaluateTests
     }
 
     [Fact]
+    public void Calibrate_ATakeOfOneFrame_ExitsWith2NamingTheFile_AndWritesNothing()
+    {
+        using var dir = new TempDir();
+        var input = dir.File("one-frame.trc");
+        File.WriteAllText(input, string.Join('\n',
+            "PathFileType\t4\t(X/Y/Z)\tone-frame.trc",
+            "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames",
+            "100\t100\t1\t4\tmm\t100\t1\t1",
+            "Frame#\tTime\tA\t\t\tB\t\t\tC\t\t\tD\t\t",
+            "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\tX4\tY4\tZ4",
+            "",
+            "1\t0.000\t0\t0\t0\t100\t0\t0\t0\t100\t0\t0\t0\t100",
+            ""));
+        var model = dir.File("model.json");
+        var (exit, _, error) = CliRunner.Run("calibrate", input, "-o", model);
+        Assert.Equal(2, exit);
+        Assert.Contains("one-frame.trc", error, StringComparison.Ordinal);
+        Assert.DoesNotContain("internal error", error, StringComparison.Ordinal);
+        Assert.False(File.Exists(model));
+    }
+
+    [Fact]
     public void Evaluate_UnknownScenario_ExitsWith2()
     {
         using var dir = new TempDir();

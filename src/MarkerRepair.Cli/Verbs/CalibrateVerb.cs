@@ -41,6 +41,11 @@ internal static class CalibrateVerb
             {
                 throw new UsageException($"{inPath}: {e.Message}", e);
             }
+            catch (BodyModelException e)
+            {
+                // The take gives no model (a frame or two, no marker ever seen together with another): bad input.
+                throw new UsageException($"{inPath}: no body model can be calibrated from this take ({e.Message})", e);
+            }
             var json = model.ToJson();
             AtomicFile.Write(outPath, s => s.Write(Encoding.UTF8.GetBytes(json)), inPath);
             var ic = CultureInfo.InvariantCulture;
