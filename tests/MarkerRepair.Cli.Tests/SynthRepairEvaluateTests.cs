@@ -1,6 +1,7 @@
 using System.Text.Json;
 using MarkerRepair.Core.Takes;
 using MarkerRepair.Takes;
+using MarkerRepair.Tests;
 
 namespace MarkerRepair.Cli.Tests;
 
@@ -98,6 +99,17 @@ public sealed class SynthRepairEvaluateTests
         Assert.Contains("one-frame.trc", error, StringComparison.Ordinal);
         Assert.DoesNotContain("internal error", error, StringComparison.Ordinal);
         Assert.False(File.Exists(model));
+    }
+
+    [Fact]
+    public void Evaluate_ATakeWithoutMarkers_ExitsWith2NamingTheFile()
+    {
+        // Motive's export of a take with rigid bodies only: frames, and no marker column.
+        var input = SharedData.File("takes/motive-csv/test_default.csv");
+        var (exit, _, error) = CliRunner.Run("evaluate", input);
+        Assert.Equal(2, exit);
+        Assert.Contains("test_default.csv", error, StringComparison.Ordinal);
+        Assert.Contains("0 markers", error, StringComparison.Ordinal);
     }
 
     [Fact]

@@ -57,6 +57,12 @@ internal static class EvaluateVerb
             var bodyModel = RepairVerb.LoadModel(parse.GetValue(model));
             var stagesOff = parse.GetValue(filterOnly);
             var take = Busy.Run(console, "Reading " + inPath, () => TakeFiles.Read(inPath));
+            if (take.MarkerCount == 0 || take.FrameCount == 0)
+            {
+                // (A Motive export of rigid bodies only has frames but no marker columns.)
+                throw new UsageException(string.Create(CultureInfo.InvariantCulture,
+                    $"{inPath}: {take.MarkerCount} markers and {take.FrameCount} frames: evaluate needs a take with markers to hide and corrupt"));
+            }
             var repairs = new List<NamedRepair>();
             var modeText = parse.GetValue(mode)!;
             var ks = parse.GetValue(velocityFrames) is { } kText ? ParseInts(kText, "--velocity-frames") : null;
