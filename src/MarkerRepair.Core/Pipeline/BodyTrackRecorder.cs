@@ -16,8 +16,9 @@ namespace MarkerRepair.Core.Pipeline;
 /// seen later gets tracks missing before; its markers and parent are those of the last model that had it.
 /// Allocates when a model swaps in (tracks for new segment names) and, as the tracks fill, a block of storage per
 /// 4096 frames of each (<see cref="FrameSeries{T}"/>). The current segments' next blocks are made on a thread-pool
-/// thread half a block ahead (<see cref="FrameSeries{T}.Prepare"/>): touching that memory for the first time cost the
-/// session's thread 2.4 s of a one-hour, 13-segment replay, and the second core is idle meanwhile. That takes a task
+/// thread half a block ahead (<see cref="FrameSeries{T}.Prepare"/>): touching that memory for the first time was most
+/// of what recording cost the session's thread (<c>markerrepair bench replay</c>: repair 11.1-11.7 s before, 9.7-9.8 s
+/// after), and the second core is idle meanwhile. That takes a task
 /// and its closure per 4096 frames, and the blocks of a segment's rigid-body track even where it is not tracked then;
 /// nothing else is allocated per frame. Not thread-safe.
 /// </summary>
