@@ -192,10 +192,34 @@ public sealed class RealTakeAccuracyTests
         Assert.Equal(0, s[("changed", -1, "realtime")].Rmse);
     }
 
-    private static Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> Evaluate(string take, string gaps, int seed = 1)
+    [Fact]
+    public void TennisServe_Offline_IsAtMostHalfOfPchip_FromAQuarterSecond_ButForWholeSegmentsAtATossingArmsPeak()
     {
-        var (exit, output, error) = CliRunner.Run("evaluate", take, "--gaps", gaps, "--mode", "realtime", "--json",
-            "--seed", seed.ToString(CultureInfo.InvariantCulture));
+        var offline = Evaluate(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"), "14,30,60", mode: "offline",
+            scenarios: "single,segment,multi");
+        foreach (var scenario in new[] { "single", "segment", "multi" })
+        {
+            foreach (var gap in new[] { 14, 30, 60 })
+            {
+                // Whole segments at 14 frames: 62.8 mm against PCHIP's 104.1 (69.1 before the offline fusion's consistency
+                // test). A third of it is the tossing arm's forearm hidden at frame 740, at 2 to 3 m/s, where only the
+                // backward pass's fill is right and the smoother, 130 mm off, states 27 mm (README, offline).
+                var share = scenario == "segment" && gap == 14 ? 0.65 : 0.5;
+                Assert.True(offline[(scenario, gap, "offline")].Rmse <= share * offline[(scenario, gap, "pchip")].Rmse, Describe(offline, scenario, gap));
+                Assert.Equal(0, offline[(scenario, gap, "offline")].Unfilled);
+            }
+        }
+    }
+
+    private static Dictionary<(string Scenario, int Gap, string Method), (double Rmse, double Unfilled)> Evaluate(string take, string gaps, int seed = 1,
+        string mode = "realtime", string? scenarios = null)
+    {
+        string[] args = ["evaluate", take, "--gaps", gaps, "--mode", mode, "--json", "--seed", seed.ToString(CultureInfo.InvariantCulture)];
+        if (scenarios is not null)
+        {
+            args = [.. args, "--scenario", scenarios];
+        }
+        var (exit, output, error) = CliRunner.Run(args);
         Assert.True(exit == 0, error);
         using var doc = JsonDocument.Parse(output);
         var rows = new Dictionary<(string, int, string), (double, double)>();
@@ -205,7 +229,7 @@ public sealed class RealTakeAccuracyTests
             rows[key] = (row.GetProperty("rmseMm").GetDouble(), row.GetProperty("unfilledFraction").GetDouble());
         }
         // The row key ("changed", -1, method) carries the clean samples the repair changed by more than 1 mm.
-        rows[("changed", -1, "realtime")] = (doc.RootElement.GetProperty("changedCleanSamples").GetInt64(), 0);
+        rows[("changed", -1, mode)] = (doc.RootElement.GetProperty("changedCleanSamples").GetInt64(), 0);
         return rows;
     }
 

@@ -11,12 +11,13 @@ namespace MarkerRepair.Core.Pipeline;
 /// <item><see cref="RepairMode.Realtime"/>: replays the take frame by frame through one
 /// <see cref="RepairSession"/>, exactly as a live stream would run: strictly causal, the output of frame t
 /// depends only on frames up to t (repairing the first k frames gives the first k frames of the whole).</item>
-/// <item><see cref="RepairMode.Offline"/>: <b>currently the realtime pass plus Rauch-Tung-Striebel gap
-/// filling</b>, until rigid bodies land: the realtime pass decides which measurements are good (jumps,
-/// swaps); runs of rejections that turned out to be real motion get their measurements back; then each
-/// marker's accepted measurements are smoothed forward and backward (<see cref="RtsGapSmoother"/>), and every
-/// gap and rejected sample takes the smoother's estimate when it is more certain than the realtime one.
-/// Measured clean samples still pass through unchanged (unless <see cref="RepairOptions.SmoothMeasured"/>).</item>
+/// <item><see cref="RepairMode.Offline"/>: the realtime pass decides which measurements are good (jumps, swaps);
+/// runs of rejections that turned out to be real motion get their measurements back, and jumps recognised late lose
+/// theirs. Every other sample is then estimated by each source that can: the forward pass, the same pass over the
+/// time-reversed take (with stages), each marker's accepted measurements smoothed forward and backward
+/// (<see cref="RtsGapSmoother"/>) and the reconstruction from the other markers (<see cref="PcaGapFiller"/>); their
+/// robust inverse-variance fusion (<see cref="OfflineEstimates"/>) is the output. Measured clean samples still pass
+/// through unchanged (unless <see cref="RepairOptions.SmoothMeasured"/>).</item>
 /// </list>
 /// With rigid-body stages (and <see cref="RepairOptions.RecordBodies"/>, the default) the poses they solve are
 /// appended to the output's <see cref="Take.RigidBodies"/> after the input's own tracks (which are kept as
@@ -142,12 +143,17 @@ public static class TakeRepairer
         {
             RestoreReacquiredRuns(input, output, accepted!, events);
             RejectLateJumps(input, output, accepted!, realtimeSd!, events);
+            var estimates = new OfflineEstimates(accepted!);
             if (stageFactory is not null)
             {
-                BlendBackwardPass(input, output, accepted!, realtimeSd!, passOptions, stageFactory);
+                RunBackwardPass(input, accepted!, estimates, passOptions, stageFactory);
             }
-            FillFromSmoother(input, output, accepted!, realtimeSd!, options, progress, passShare);
-            FillFromPca(input, output, accepted!, options);
+            RunSmoother(input, output, accepted!, estimates, options, progress, passShare);
+            if (PcaGapFiller.Fill(input, accepted!) is { } pca)
+            {
+                estimates.SetReconstruction(pca.Estimate, pca.Sd, options.MaxSdMetres);
+            }
+            estimates.Fuse(input, output, realtimeSd!);
         }
         var segments = bodies?.Finish(output);
         progress?.Report(1.0);
@@ -210,11 +216,10 @@ public static class TakeRepairer
 
     /// <summary>
     /// Offline with stages: the same realtime pass over the time-reversed take (the stages built for it), so
-    /// every gap is also bridged from its far side; each sample the forward pass did not accept takes the
-    /// inverse-variance blend of the two passes' estimates (their standard deviations grow with the time from
-    /// their own side, so the blend slides from the forward fill to the backward one across the gap).
+    /// every gap is also bridged from its far side. Its estimate of each sample the forward pass did not accept (with
+    /// the standard deviation it states, which grows with the time from its own side) is kept for the fusion.
     /// </summary>
-    private static void BlendBackwardPass(Take input, Take output, bool[] accepted, float[] realtimeSd, RepairOptions passOptions, Func<Take, IReadOnlyList<IFrameStage>> stageFactory)
+    private static void RunBackwardPass(Take input, bool[] accepted, OfflineEstimates estimates, RepairOptions passOptions, Func<Take, IReadOnlyList<IFrameStage>> stageFactory)
     {
         var n = input.MarkerCount;
         var frames = input.FrameCount;
@@ -233,9 +238,6 @@ public static class TakeRepairer
         }
         var session = new RepairSession(input.MarkerNames, input.FrameRateHz, passOptions, stageFactory(reversed));
         var frame = session.CreateFrame(0);
-        var positions = output.Positions;
-        var provenance = output.Provenance!;
-        var residuals = output.Residuals!;
         for (var f = 0; f < frames; f++)
         {
             frame.FrameNumber = input.FirstFrame + (long)f;
@@ -259,38 +261,16 @@ public static class TakeRepairer
             for (var m = 0; m < n; m++)
             {
                 var idx = outBase + m;
-                if (accepted[idx])
+                if (accepted[idx] || frame.Provenance[m] is SampleProvenance.Unavailable or SampleProvenance.Measured)
                 {
                     continue;
                 }
-                var pb = frame.Positions[m];
-                var sb = frame.SdMetres[m];
-                if (!pb.IsValid || !(sb > 0) || frame.Provenance[m] is SampleProvenance.Unavailable or SampleProvenance.Measured)
-                {
-                    continue;
-                }
-                var pf = positions[idx];
-                var sf = realtimeSd[idx];
-                if (!pf.IsValid || !(sf > 0) || float.IsPositiveInfinity(sf) || provenance[idx] == SampleProvenance.Unavailable)
-                {
-                    positions[idx] = pb;
-                    provenance[idx] = frame.Provenance[m];
-                    realtimeSd[idx] = sb;
-                    residuals[idx] = sb;
-                    continue;
-                }
-                positions[idx] = Blend(pf, sf, pb, sb, out var sd);
-                if (sb < sf)
-                {
-                    provenance[idx] = frame.Provenance[m];
-                }
-                realtimeSd[idx] = sd;
-                residuals[idx] = sd;
+                estimates.Set(OfflineEstimates.Backward, idx, frame.Positions[m], frame.SdMetres[m], frame.Provenance[m]);
             }
         }
     }
 
-    private static void FillFromSmoother(Take input, Take output, bool[] accepted, float[] realtimeSd, RepairOptions options, IProgress<double>? progress, double passShare)
+    private static void RunSmoother(Take input, Take output, bool[] accepted, OfflineEstimates estimates, RepairOptions options, IProgress<double>? progress, double passShare)
     {
         var n = input.MarkerCount;
         var frames = input.FrameCount;
@@ -333,75 +313,14 @@ public static class TakeRepairer
                     }
                     continue;
                 }
-                // The smoother supersedes the realtime filter's own estimate; a later stage's estimate (rigid
-                // body, skeleton) stays when it is more certain.
-                var rtsOk = smoothed[f].IsValid && sd[f] <= maxSd;
-                var stageEstimate = provenance[idx] is SampleProvenance.RigidBody or SampleProvenance.Skeleton
-                    && !float.IsPositiveInfinity(realtimeSd[idx]);
-                if (rtsOk && (!stageEstimate || !(realtimeSd[idx] <= sd[f])))
+                if (smoothed[f].IsValid && sd[f] <= maxSd)
                 {
-                    positions[idx] = smoothed[f];
-                    provenance[idx] = input.Positions[idx].IsValid ? SampleProvenance.Corrected : SampleProvenance.Predicted;
-                    residuals[idx] = sd[f];
+                    estimates.Set(OfflineEstimates.Smoother, idx, smoothed[f], sd[f],
+                        input.Positions[idx].IsValid ? SampleProvenance.Corrected : SampleProvenance.Predicted);
                 }
             }
             progress?.Report(passShare + (1 - passShare) * (m + 1) / Math.Max(1, n));
         }
-    }
-
-    /// <summary>
-    /// Offline: each gap or rejected sample whose reconstruction from the other markers of its frame
-    /// (<see cref="PcaGapFiller"/>) is more certain than the passes' estimate is combined with it by inverse variance,
-    /// with the reconstruction's provenance. The standard deviation of a sample is its residual here (set by the passes above).
-    /// </summary>
-    private static void FillFromPca(Take input, Take output, bool[] accepted, RepairOptions options)
-    {
-        // The passes' rejections count as missing for the model (a swap or spike must not train it): the filler
-        // reads only accepted samples.
-        if (PcaGapFiller.Fill(input, accepted) is not { } pca)
-        {
-            return;
-        }
-        var positions = output.Positions;
-        var provenance = output.Provenance!;
-        var residuals = output.Residuals!;
-        var maxSd = options.MaxSdMetres;
-        for (var i = 0; i < positions.Length; i++)
-        {
-            var sp = pca.Sd[i];
-            if (accepted[i] || !(sp > 0) || sp > maxSd || !pca.Estimate[i].IsValid)
-            {
-                continue;
-            }
-            var current = positions[i];
-            var sc = residuals[i];
-            if (!current.IsValid || !(sc > 0) || provenance[i] == SampleProvenance.Unavailable)
-            {
-                positions[i] = pca.Estimate[i];
-                provenance[i] = SampleProvenance.Reconstructed;
-                residuals[i] = sp;
-                continue;
-            }
-            if (sp >= sc)
-            {
-                // No better than what the passes found: left alone (a measured error on held-out frames is itself
-                // an estimate, and blending in a weaker fill only helps when both are exactly honest).
-                continue;
-            }
-            positions[i] = Blend(current, sc, pca.Estimate[i], sp, out var sd);
-            provenance[i] = SampleProvenance.Reconstructed;
-            residuals[i] = sd;
-        }
-    }
-
-    /// <summary>The inverse-variance blend of two estimates of one sample (independent errors: the two passes, or a pass
-    /// and the reconstruction), with its standard deviation (per axis, metres).</summary>
-    private static Vec3 Blend(Vec3 a, float sdA, Vec3 b, float sdB, out float sd)
-    {
-        var wa = 1.0 / ((double)sdA * sdA);
-        var wb = 1.0 / ((double)sdB * sdB);
-        sd = (float)Math.Sqrt(1.0 / (wa + wb));
-        return (a * wa + b * wb) * (1.0 / (wa + wb));
     }
 
     /// <summary>Per marker counts; <paramref name="inputValid"/>, when given, says which input samples were measured
