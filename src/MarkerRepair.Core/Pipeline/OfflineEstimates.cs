@@ -8,11 +8,12 @@ namespace MarkerRepair.Core.Pipeline;
 /// their fusion. The sources: the forward pass (the output as it left it), the backward pass (the same realtime pass
 /// over the time-reversed take), the per-marker smoother (<see cref="Filtering.RtsGapSmoother"/>) and the
 /// reconstruction from the other markers of the frame (<see cref="PcaGapFiller"/>), each with the standard deviation
-/// per axis it states.
+/// per axis it states. Only the backward pass's estimates are stored (a slot per sample not accepted); the smoother's
+/// are fused as each marker is smoothed (<see cref="Fuse"/>), and the reconstruction's are read where they lie.
 /// <para>The fusion is inverse-variance weighting made robust against a source that understates its uncertainty
 /// (<see cref="MakeConsistent"/>): while one estimate disagrees with the fusion of the others by more than
 /// <see cref="ConsistencyLimit"/> (squared difference per axis over their combined variance), its variance is raised
-/// until it agrees. A donor fill whose donors started to move during the gap (a pelvis filled from a swinging thigh)
+/// until it disagrees by no more than that. A donor fill whose donors started to move during the gap (a pelvis filled from a swinging thigh)
 /// states the spread its donors had before the gap and can be off by ten times it, while the other pass and the
 /// reconstruction agree with each other; on the tennis serve, before this test, such fills made the output worse than
 /// every single estimate it was blended from. The smoother speaks in the test for the passes' filter estimates, which
@@ -22,138 +23,139 @@ namespace MarkerRepair.Core.Pipeline;
 /// </summary>
 internal sealed class OfflineEstimates
 {
-    /// <summary>The backward pass.</summary>
-    public const int Backward = 0;
-
-    /// <summary>The per-marker smoother.</summary>
-    public const int Smoother = 1;
-
-    /// <summary>The reconstruction from the other markers.</summary>
-    public const int Reconstruction = 2;
-
-    private const int Stored = 3;
-
     /// <summary>Largest squared difference per axis between an estimate and the fusion of the others, in units of their
-    /// combined variance, that leaves its stated uncertainty as it is (2 standard deviations).</summary>
+    /// combined variance, that leaves its stated uncertainty as it is (2 standard deviations). A larger disagreement
+    /// raises the variance just enough to bring it back to this (so the fusion changes continuously as a disagreement
+    /// grows through the limit).</summary>
     internal const double ConsistencyLimit = 4.0;
 
-    private readonly bool[] _accepted;
     private readonly int[] _slot;
-    private readonly Vec3[] _position;
-    private readonly float[] _sd;
-    private readonly SampleProvenance[] _provenance;
-    private readonly int _slots;
+    private readonly Vec3[] _backward;
+    private readonly float[] _backwardSd;
+    private readonly SampleProvenance[] _backwardProvenance;
+    private Vec3[]? _reconstruction;
+    private float[]? _reconstructionSd;
+    private double _reconstructionMaxSd;
 
     /// <summary>Storage for the samples not <paramref name="accepted"/> (frame-major, as <see cref="Take.Positions"/>).</summary>
     public OfflineEstimates(bool[] accepted)
     {
         ArgumentNullException.ThrowIfNull(accepted);
-        _accepted = accepted;
         _slot = new int[accepted.Length];
         var slots = 0;
         for (var i = 0; i < accepted.Length; i++)
         {
             _slot[i] = accepted[i] ? -1 : slots++;
         }
-        _slots = slots;
-        _position = new Vec3[Stored * slots];
-        Array.Fill(_position, Vec3.Missing);
-        _sd = new float[Stored * slots];
-        _provenance = new SampleProvenance[Stored * slots];
+        _backward = new Vec3[slots];
+        Array.Fill(_backward, Vec3.Missing);
+        _backwardSd = new float[slots];
+        _backwardProvenance = new SampleProvenance[slots];
     }
 
-    /// <summary>Keeps source <paramref name="source"/>'s estimate of sample <paramref name="index"/> (ignored for an
-    /// accepted sample, or one without a position or a positive standard deviation).</summary>
-    public void Set(int source, int index, Vec3 position, float sdMetres, SampleProvenance provenance)
+    /// <summary>Keeps the backward pass's estimate of sample <paramref name="index"/> (ignored for an accepted sample, or
+    /// one without a position or a finite positive standard deviation).</summary>
+    public void SetBackward(int index, Vec3 position, float sdMetres, SampleProvenance provenance)
     {
         var slot = _slot[index];
-        if (slot < 0 || !position.IsValid || !(sdMetres > 0) || float.IsPositiveInfinity(sdMetres))
+        if (slot < 0 || !Usable(position, sdMetres))
         {
             return;
         }
-        var k = source * _slots + slot;
-        _position[k] = position;
-        _sd[k] = sdMetres;
-        _provenance[k] = provenance;
+        _backward[slot] = position;
+        _backwardSd[slot] = sdMetres;
+        _backwardProvenance[slot] = provenance;
     }
 
-    /// <summary>Keeps the reconstruction's estimates (frame-major, NaN where it has none) up to
-    /// <paramref name="maxSdMetres"/>.</summary>
-    public void SetReconstruction(Vec3[] estimate, float[] sd, double maxSdMetres)
+    /// <summary>The reconstruction's estimates (frame-major, NaN where it has none), used up to
+    /// <paramref name="maxSdMetres"/>; the arrays are read, not copied.</summary>
+    public void UseReconstruction(Vec3[] estimate, float[] sd, double maxSdMetres)
     {
-        for (var i = 0; i < _accepted.Length; i++)
-        {
-            if (_slot[i] >= 0 && sd[i] <= maxSdMetres)
-            {
-                Set(Reconstruction, i, estimate[i], sd[i], SampleProvenance.Reconstructed);
-            }
-        }
+        ArgumentNullException.ThrowIfNull(estimate);
+        ArgumentNullException.ThrowIfNull(sd);
+        _reconstruction = estimate;
+        _reconstructionSd = sd;
+        _reconstructionMaxSd = maxSdMetres;
     }
 
     /// <summary>
-    /// Writes the fusion of each sample's estimates over <paramref name="output"/> (position, provenance of the estimate
-    /// with the most weight, standard deviation as its residual). The forward pass's estimate is the output's with
-    /// <paramref name="forwardSd"/>. A sample without any estimate keeps the forward pass's output.
+    /// Writes the fusion of sample <paramref name="index"/>'s estimates over <paramref name="output"/> (position,
+    /// provenance of the estimate with the most weight, standard deviation as its residual): the forward pass's (the
+    /// output's own, with <paramref name="forwardSd"/>), the backward pass's, the smoother's
+    /// (<paramref name="smoothed"/>, <paramref name="smoothedSd"/>; <see cref="Vec3.Missing"/> when it has none) and the
+    /// reconstruction's. The residual leaves out the passes' filter estimates where the smoother has one (they carry its
+    /// information, and counted apart would make the fusion look surer than it is). An accepted sample, or one without
+    /// any estimate, is left as it is.
     /// </summary>
-    public void Fuse(Take input, Take output, float[] forwardSd)
+    public void Fuse(int index, Take output, float forwardSd, Vec3 smoothed, float smoothedSd, SampleProvenance smoothedProvenance)
     {
+        var slot = _slot[index];
+        if (slot < 0)
+        {
+            return;
+        }
         var positions = output.Positions;
         var provenance = output.Provenance!;
-        var residuals = output.Residuals!;
-        Span<Vec3> p = stackalloc Vec3[Stored + 1];
-        Span<double> variance = stackalloc double[Stored + 1];
-        Span<SampleProvenance> source = stackalloc SampleProvenance[Stored + 1];
-        Span<EstimateKind> kind = stackalloc EstimateKind[Stored + 1];
-        for (var i = 0; i < _accepted.Length; i++)
+        Span<Vec3> p = stackalloc Vec3[4];
+        Span<double> variance = stackalloc double[4];
+        Span<SampleProvenance> source = stackalloc SampleProvenance[4];
+        Span<EstimateKind> kind = stackalloc EstimateKind[4];
+        var count = 0;
+        if (provenance[index] != SampleProvenance.Unavailable && Usable(positions[index], forwardSd))
         {
-            var slot = _slot[i];
-            if (slot < 0)
-            {
-                continue;
-            }
-            var count = 0;
-            var fs = forwardSd[i];
-            if (positions[i].IsValid && fs > 0 && !float.IsPositiveInfinity(fs) && provenance[i] != SampleProvenance.Unavailable)
-            {
-                p[count] = positions[i];
-                variance[count] = (double)fs * fs;
-                kind[count] = KindOf(provenance[i]);
-                source[count++] = provenance[i];
-            }
-            for (var s = 0; s < Stored; s++)
-            {
-                var k = s * _slots + slot;
-                if (!_position[k].IsValid)
-                {
-                    continue;
-                }
-                p[count] = _position[k];
-                variance[count] = (double)_sd[k] * _sd[k];
-                kind[count] = s == Smoother ? EstimateKind.Smoother : KindOf(_provenance[k]);
-                source[count++] = _provenance[k];
-            }
-            if (count == 0)
-            {
-                continue;
-            }
-            MakeConsistent(p[..count], variance[..count], kind[..count]);
-            var sum = Vec3.Zero;
-            double weights = 0;
-            var best = 0;
-            for (var c = 0; c < count; c++)
-            {
-                var w = 1.0 / variance[c];
-                sum += p[c] * w;
-                weights += w;
-                if (variance[c] < variance[best])
-                {
-                    best = c;
-                }
-            }
-            positions[i] = sum * (1.0 / weights);
-            provenance[i] = source[best];
-            residuals[i] = (float)Math.Sqrt(1.0 / weights);
+            Add(ref count, p, variance, source, kind, positions[index], forwardSd, provenance[index], KindOf(provenance[index]));
         }
+        if (_backward[slot].IsValid)
+        {
+            Add(ref count, p, variance, source, kind, _backward[slot], _backwardSd[slot], _backwardProvenance[slot], KindOf(_backwardProvenance[slot]));
+        }
+        if (Usable(smoothed, smoothedSd))
+        {
+            Add(ref count, p, variance, source, kind, smoothed, smoothedSd, smoothedProvenance, EstimateKind.Smoother);
+        }
+        if (_reconstruction is not null && _reconstructionSd![index] <= _reconstructionMaxSd && Usable(_reconstruction[index], _reconstructionSd[index]))
+        {
+            Add(ref count, p, variance, source, kind, _reconstruction[index], _reconstructionSd[index], SampleProvenance.Reconstructed, EstimateKind.Reconstruction);
+        }
+        if (count == 0)
+        {
+            return;
+        }
+        MakeConsistent(p[..count], variance[..count], kind[..count]);
+        var smoother = kind[..count].IndexOf(EstimateKind.Smoother) >= 0;
+        var sum = Vec3.Zero;
+        double weights = 0;
+        double voiceWeights = 0;
+        var best = 0;
+        for (var c = 0; c < count; c++)
+        {
+            var w = 1.0 / variance[c];
+            sum += p[c] * w;
+            weights += w;
+            if (Votes(kind[c], smoother))
+            {
+                voiceWeights += w;
+            }
+            if (variance[c] < variance[best])
+            {
+                best = c;
+            }
+        }
+        positions[index] = sum * (1.0 / weights);
+        provenance[index] = source[best];
+        output.Residuals![index] = (float)Math.Sqrt(1.0 / voiceWeights);
+    }
+
+    private static bool Usable(Vec3 position, float sdMetres) =>
+        position.IsValid && sdMetres > 0 && !float.IsPositiveInfinity(sdMetres);
+
+    private static void Add(ref int count, Span<Vec3> p, Span<double> variance, Span<SampleProvenance> source, Span<EstimateKind> kind,
+        Vec3 position, float sd, SampleProvenance provenance, EstimateKind estimateKind)
+    {
+        p[count] = position;
+        variance[count] = (double)sd * sd;
+        source[count] = provenance;
+        kind[count++] = estimateKind;
     }
 
     /// <summary>What an estimate comes from, for the consistency test.</summary>
@@ -172,6 +174,9 @@ internal sealed class OfflineEstimates
         Reconstruction,
     }
 
+    /// <summary>The kind of a pass's estimate from its provenance: predicted and corrected are the filter's (a corrected
+    /// one may be the filter combined with a stage's offer, and a predicted one may come from a filter fed with stage
+    /// estimates; both are mostly the filter, and classed with it).</summary>
     private static EstimateKind KindOf(SampleProvenance provenance) => provenance switch
     {
         SampleProvenance.Reconstructed => EstimateKind.Reconstruction,
@@ -182,7 +187,7 @@ internal sealed class OfflineEstimates
     /// <summary>
     /// While one of the estimates disagrees with the inverse-variance fusion of the others by more than
     /// <see cref="ConsistencyLimit"/> (squared difference per axis over the sum of the two variances), raises the variance of
-    /// the one that disagrees most until it agrees. Where the smoother has an estimate, it speaks for the passes' filter
+    /// the one that disagrees most until its disagreement is the limit. Where the smoother has an estimate, it speaks for the passes' filter
     /// estimates in the test (it is that filter run both ways: counted apart, two of them extrapolating the same way would
     /// outvote the reconstruction), and when it is blamed their variances are raised by the same factor. Needs three
     /// voices: of two, neither can be blamed.
@@ -231,7 +236,7 @@ internal sealed class OfflineEstimates
                 {
                     worst = c;
                     worstRatio = ratio;
-                    worstTarget = square - others;
+                    worstTarget = square / ConsistencyLimit - others;
                 }
             }
             if (worst < 0)
@@ -249,6 +254,6 @@ internal sealed class OfflineEstimates
         }
     }
 
-    /// <summary>Whether an estimate of this kind is a voice of the consistency test.</summary>
+    /// <summary>Whether an estimate of this kind is a voice of the consistency test (and counts for the residual).</summary>
     private static bool Votes(EstimateKind kind, bool smoother) => !(smoother && kind == EstimateKind.Filter);
 }

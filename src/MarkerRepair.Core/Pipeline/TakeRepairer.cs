@@ -148,12 +148,12 @@ public static class TakeRepairer
             {
                 RunBackwardPass(input, accepted!, estimates, passOptions, stageFactory);
             }
-            RunSmoother(input, output, accepted!, estimates, options, progress, passShare);
             if (PcaGapFiller.Fill(input, accepted!) is { } pca)
             {
-                estimates.SetReconstruction(pca.Estimate, pca.Sd, options.MaxSdMetres);
+                estimates.UseReconstruction(pca.Estimate, pca.Sd, options.MaxSdMetres);
             }
-            estimates.Fuse(input, output, realtimeSd!);
+            // The smoother runs marker by marker, and each sample is fused as soon as its smoothed estimate is known.
+            SmoothAndFuse(input, output, accepted!, realtimeSd!, estimates, options, progress, passShare);
         }
         var segments = bodies?.Finish(output);
         progress?.Report(1.0);
@@ -206,7 +206,7 @@ public static class TakeRepairer
                 var idx = f * n + e.Marker;
                 if (accepted[idx] && provenance[idx] == SampleProvenance.Measured)
                 {
-                    // No realtime estimate: the smoother's replaces it, or the measurement stays.
+                    // No realtime estimate: the offline estimates replace it, or the measurement stays.
                     accepted[idx] = false;
                     realtimeSd[idx] = float.PositiveInfinity;
                 }
@@ -265,12 +265,12 @@ public static class TakeRepairer
                 {
                     continue;
                 }
-                estimates.Set(OfflineEstimates.Backward, idx, frame.Positions[m], frame.SdMetres[m], frame.Provenance[m]);
+                estimates.SetBackward(idx, frame.Positions[m], frame.SdMetres[m], frame.Provenance[m]);
             }
         }
     }
 
-    private static void RunSmoother(Take input, Take output, bool[] accepted, OfflineEstimates estimates, RepairOptions options, IProgress<double>? progress, double passShare)
+    private static void SmoothAndFuse(Take input, Take output, bool[] accepted, float[] forwardSd, OfflineEstimates estimates, RepairOptions options, IProgress<double>? progress, double passShare)
     {
         var n = input.MarkerCount;
         var frames = input.FrameCount;
@@ -313,11 +313,9 @@ public static class TakeRepairer
                     }
                     continue;
                 }
-                if (smoothed[f].IsValid && sd[f] <= maxSd)
-                {
-                    estimates.Set(OfflineEstimates.Smoother, idx, smoothed[f], sd[f],
-                        input.Positions[idx].IsValid ? SampleProvenance.Corrected : SampleProvenance.Predicted);
-                }
+                var ok = smoothed[f].IsValid && sd[f] <= maxSd;
+                estimates.Fuse(idx, output, forwardSd[idx], ok ? smoothed[f] : Vec3.Missing, ok ? sd[f] : float.NaN,
+                    input.Positions[idx].IsValid ? SampleProvenance.Corrected : SampleProvenance.Predicted);
             }
             progress?.Report(passShare + (1 - passShare) * (m + 1) / Math.Max(1, n));
         }
