@@ -26,7 +26,9 @@ internal sealed class OfflineEstimates
     /// <summary>Largest squared difference per axis between an estimate and the fusion of the others, in units of their
     /// combined variance, that leaves its stated uncertainty as it is (2 standard deviations). A larger disagreement
     /// raises the variance just enough to bring it back to this (so the fusion changes continuously as a disagreement
-    /// grows through the limit).</summary>
+    /// grows through the limit). Measured against 2 and 9 over every offline cell of the tennis serve (seeds 1 to 3), the
+    /// synthetic take and the three other shared takes: geometric mean of RMSE relative to the fusion without the test
+    /// 0.821 with 4, 0.828 with 2, 0.826 with 9.</summary>
     internal const double ConsistencyLimit = 4.0;
 
     private readonly int[] _slot;
