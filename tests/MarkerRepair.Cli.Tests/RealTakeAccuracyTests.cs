@@ -193,7 +193,7 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
-    public void TennisServe_Offline_IsAtMostHalfOfPchip_FromAQuarterSecond_ButForWholeSegmentsAtATossingArmsPeak()
+    public void TennisServe_Offline_IsAtMostHalfOfPchip_FromAQuarterSecond()
     {
         var offline = Evaluate(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"), "14,30,60", mode: "offline",
             scenarios: "single,segment,multi");
@@ -201,11 +201,10 @@ public sealed class RealTakeAccuracyTests
         {
             foreach (var gap in new[] { 14, 30, 60 })
             {
-                // Whole segments at 14 frames: 62.8 mm against PCHIP's 104.1 (69.1 before the offline fusion's consistency
-                // test). A third of it is the tossing arm's forearm hidden at frame 740, at 2 to 3 m/s, where only the
-                // backward pass's fill is right and the smoother, 130 mm off, states 27 mm (README, offline).
-                var share = scenario == "segment" && gap == 14 ? 0.65 : 0.5;
-                Assert.True(offline[(scenario, gap, "offline")].Rmse <= share * offline[(scenario, gap, "pchip")].Rmse, Describe(offline, scenario, gap));
+                // The closest cell, whole segments at 14 frames: 44.4 mm against PCHIP's 104.1 (69.1 before the offline
+                // fusion's consistency test, 59.7 with it but before the smoother's uncertainty was scaled by its
+                // innovations around the gap: the tossing arm's forearm at its peak, frame 740).
+                Assert.True(offline[(scenario, gap, "offline")].Rmse <= 0.5 * offline[(scenario, gap, "pchip")].Rmse, Describe(offline, scenario, gap));
                 Assert.Equal(0, offline[(scenario, gap, "offline")].Unfilled);
             }
         }

@@ -26,6 +26,7 @@ internal sealed class RtsGapSmoother
     private readonly bool[] _segmentStart;
     private readonly bool[] _inSegment;
     private readonly double[] _variance;
+    private readonly double[] _nis;
     private readonly PiecewiseVelocitySampler _sampler;
     private readonly AdaptiveAcceleration _acceleration;
 
@@ -42,6 +43,7 @@ internal sealed class RtsGapSmoother
         _segmentStart = new bool[frames];
         _inSegment = new bool[frames];
         _variance = new double[frames];
+        _nis = new double[frames];
         _sampler = settings.CreateSampler(1, frameRateHz);
         _acceleration = settings.CreateAdaptiveAcceleration(1);
     }
@@ -58,6 +60,7 @@ internal sealed class RtsGapSmoother
             throw new ArgumentException("span lengths must equal the smoother's frame count");
         }
         Array.Clear(_variance);
+        Array.Fill(_nis, double.NaN);
         for (var axis = 0; axis < 3; axis++)
         {
             Forward(accepted, axis);
@@ -125,6 +128,13 @@ internal sealed class RtsGapSmoother
                 }
                 else
                 {
+                    if (updatedLast)
+                    {
+                        // One frame's prediction against the measurement: the squared innovation over its variance.
+                        var innovation = zAxis - filter.X;
+                        var nis = innovation * innovation / filter.InnovationVariance(r);
+                        _nis[f] = axis == 0 ? nis : _nis[f] + nis;
+                    }
                     if (_sampler.TryGetAcceleration(0, t, z, out var acc, out var spans))
                     {
                         _acceleration.Observe(0, acc, spans, releaseWeight);
@@ -161,6 +171,10 @@ internal sealed class RtsGapSmoother
             _inSegment[f] = tracked && valid;
         }
     }
+
+    /// <summary>Per frame of the last <see cref="Smooth"/>, the normalised innovation squared of the one-frame prediction,
+    /// summed over the three axes (expected 3 when the model's covariance is right); NaN where there was none.</summary>
+    public ReadOnlySpan<double> InnovationNis => _nis;
 
     private void Backward(int axis, Span<Vec3> smoothed)
     {

@@ -118,4 +118,36 @@ public sealed class RtsGapSmootherTests
         Assert.True(float.IsNaN(sd[50]));
         Assert.True(smoothed[80].IsValid);   // a new segment starts
     }
+
+    [Fact]
+    public void InnovationNis_IsAboutThreeForMotionTheModelExpects_AndLargeWhereTheMotionOutrunsIt()
+    {
+        // 0.5 mm noise per axis (the model's own measurement variance), a marker at rest and then whipped round a
+        // 0.3 m circle at 8 revolutions a second for half a second.
+        const int n = 600;
+        const double rate = 100;
+        var rng = new Random(4);
+        var z = new Vec3[n];
+        for (var t = 0; t < n; t++)
+        {
+            var p = Vec3.Zero;
+            if (t is >= 300 and < 350)
+            {
+                var a = 2 * Math.PI * 8 * (t - 300) / rate;
+                p = new Vec3(0.3 * (Math.Cos(a) - 1), 0.3 * Math.Sin(a), 0);
+            }
+            z[t] = p + new Vec3(Gauss(rng), Gauss(rng), Gauss(rng)) * 0.0005;
+        }
+        var smoother = new RtsGapSmoother(n, rate, Fixed(0.25e-6, 1.0, 0.1), 240);
+        smoother.Smooth(z, new Vec3[n], new float[n]);
+        var nis = smoother.InnovationNis.ToArray();
+        var calm = nis[100..280].Where(double.IsFinite).Average();
+        var whipped = nis[305..350].Where(double.IsFinite).Average();
+        Assert.InRange(calm, 1.5, 6.0);
+        Assert.True(whipped > 10 * calm, $"calm {calm:F1}, whipped {whipped:F1}");
+        Assert.True(double.IsNaN(nis[0]));   // no prediction before the first measurement
+    }
+
+    private static double Gauss(Random rng) =>
+        Math.Sqrt(-2 * Math.Log(1 - rng.NextDouble())) * Math.Cos(2 * Math.PI * rng.NextDouble());
 }

@@ -321,4 +321,37 @@ public sealed class TakeRepairerTests
 
         public void Report(double value) => Values.Add(value);
     }
+
+    [Fact]
+    public void TheSmoothersUncertainty_OverAGap_IsScaledByTheInnovationsAroundIt_NeverShrunk()
+    {
+        // Two gaps (frames 10-14 and 40-44) in a 60-frame track; one-frame innovations of 12 (4 per axis) around the
+        // first, 1.5 (below the model's 3) around the second.
+        var series = new Vec3[60];
+        Array.Fill(series, Vec3.Zero);
+        for (var f = 10; f < 15; f++)
+        {
+            series[f] = Vec3.Missing;
+        }
+        for (var f = 40; f < 45; f++)
+        {
+            series[f] = Vec3.Missing;
+        }
+        var nis = Enumerable.Repeat(double.NaN, 60).ToArray();
+        for (var f = 5; f < 20; f++)
+        {
+            nis[f] = f is >= 10 and < 15 ? double.NaN : 12;
+        }
+        for (var f = 35; f < 50; f++)
+        {
+            nis[f] = f is >= 40 and < 45 ? double.NaN : 1.5;
+        }
+        var sd = Enumerable.Repeat(0.01f, 60).ToArray();
+        TakeRepairer.ScaleByLocalInnovations(series, nis, sd, window: 5);
+        Assert.All(sd[10..15], v => Assert.Equal(0.02f, v, 6));
+        Assert.All(sd[40..45], v => Assert.Equal(0.01f, v, 6));
+        // Measured samples keep theirs.
+        Assert.Equal(0.01f, sd[9]);
+        Assert.Equal(0.01f, sd[30]);
+    }
 }
