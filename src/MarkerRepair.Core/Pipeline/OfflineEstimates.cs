@@ -13,12 +13,12 @@ namespace MarkerRepair.Core.Pipeline;
 /// <para>The fusion is inverse-variance weighting made robust against a source that understates its uncertainty
 /// (<see cref="MakeConsistent"/>): while one estimate disagrees with the fusion of the others by more than
 /// <see cref="ConsistencyLimit"/> (squared difference per axis over their combined variance), its variance is raised
-/// until it disagrees by no more than that. A donor fill whose donors started to move during the gap (a pelvis filled from a swinging thigh)
-/// states the spread its donors had before the gap and can be off by ten times it, while the other pass and the
-/// reconstruction agree with each other; on the tennis serve, before this test, such fills made the output worse than
-/// every single estimate it was blended from. The smoother speaks in the test for the passes' filter estimates, which
-/// share its information; they keep their weight in the fusion (left out of it, the tennis serve's offline spikes at
-/// seed 3 came out at 12.9 mm instead of 7.0).</para>
+/// until it disagrees by no more than that. A donor fill whose donors started to move during the gap (a pelvis filled
+/// from a swinging thigh) states the spread its donors had before the gap and can be off by ten times it, while the
+/// other pass and the reconstruction agree with each other; on the tennis serve, before this test, such fills made the
+/// output worse than every single estimate it was blended from. The smoother speaks in the test for the passes' filter
+/// estimates, which share its information; they keep their weight in the fusion (left out of it, in the test's first
+/// form, the tennis serve's offline spikes at seed 3 came out at 12.9 mm instead of 7.0).</para>
 /// Positions metres. Offline only; allocates per take.
 /// </summary>
 internal sealed class OfflineEstimates
