@@ -117,7 +117,7 @@ internal sealed class OfflineEstimates
         }
         if (_reconstruction is not null && _reconstructionSd![index] <= _reconstructionMaxSd && Usable(_reconstruction[index], _reconstructionSd[index]))
         {
-            Add(ref count, p, variance, source, kind, _reconstruction[index], _reconstructionSd[index], SampleProvenance.Reconstructed, EstimateKind.Reconstruction);
+            Add(ref count, p, variance, source, kind, _reconstruction[index], _reconstructionSd[index], SampleProvenance.Reconstructed, EstimateKind.Other);
         }
         if (count == 0)
         {
@@ -160,31 +160,24 @@ internal sealed class OfflineEstimates
         kind[count++] = estimateKind;
     }
 
-    /// <summary>What an estimate comes from, for the consistency test.</summary>
+    /// <summary>What an estimate comes from, as far as the consistency test cares.</summary>
     internal enum EstimateKind : byte
     {
-        /// <summary>A pass's rigid-body, donor or skeleton fill.</summary>
-        Stage,
+        /// <summary>A pass's rigid-body, donor or skeleton fill, or the reconstruction from the other markers.</summary>
+        Other,
 
         /// <summary>A pass's filter alone (predicted, or corrected).</summary>
         Filter,
 
         /// <summary>The smoother: the marker's filter run both ways.</summary>
         Smoother,
-
-        /// <summary>The reconstruction from the other markers.</summary>
-        Reconstruction,
     }
 
     /// <summary>The kind of a pass's estimate from its provenance: predicted and corrected are the filter's (a corrected
     /// one may be the filter combined with a stage's offer, and a predicted one may come from a filter fed with stage
     /// estimates; both are mostly the filter, and classed with it).</summary>
-    private static EstimateKind KindOf(SampleProvenance provenance) => provenance switch
-    {
-        SampleProvenance.Reconstructed => EstimateKind.Reconstruction,
-        SampleProvenance.Predicted or SampleProvenance.Corrected => EstimateKind.Filter,
-        _ => EstimateKind.Stage,
-    };
+    private static EstimateKind KindOf(SampleProvenance provenance) =>
+        provenance is SampleProvenance.Predicted or SampleProvenance.Corrected ? EstimateKind.Filter : EstimateKind.Other;
 
     /// <summary>
     /// While one of the estimates disagrees with the inverse-variance fusion of the others by more than

@@ -18,13 +18,13 @@ public sealed class OfflineEstimatesTests
         // backward fill and the reconstruction near the truth.
         Vec3[] p = [new(0.118, 0, 0), new(0.02, 0.03, 0), new(0.0, -0.015, 0.01)];
         double[] variance = [Sq(11), Sq(25), Sq(16)];
-        OfflineEstimates.MakeConsistent(p, variance, [Kind.Stage, Kind.Stage, Kind.Reconstruction]);
+        OfflineEstimates.MakeConsistent(p, variance, [Kind.Other, Kind.Other, Kind.Other]);
         Assert.True(Math.Sqrt(variance[0]) * 1000 > 2 * 11, $"{Math.Sqrt(variance[0]) * 1000:F1} mm");
         Assert.Equal(Sq(25), variance[1], 12);
         Assert.Equal(Sq(16), variance[2], 12);
         // Its squared difference per axis from the others' fusion is now the limit times the variances' sum: no more
         // (it is raised enough), no less (the fusion moves continuously as a disagreement grows through the limit).
-        Assert.Equal(OfflineEstimates.ConsistencyLimit, Disagreement(p, variance, 0, [Kind.Stage, Kind.Stage, Kind.Reconstruction]), 9);
+        Assert.Equal(OfflineEstimates.ConsistencyLimit, Disagreement(p, variance, 0, [Kind.Other, Kind.Other, Kind.Other]), 9);
     }
 
     [Fact]
@@ -33,7 +33,7 @@ public sealed class OfflineEstimatesTests
         Vec3[] p = [new(0.01, 0, 0), new(0, 0.012, 0), new(0, 0, -0.008)];
         double[] variance = [Sq(10), Sq(12), Sq(9)];
         var before = (double[])variance.Clone();
-        OfflineEstimates.MakeConsistent(p, variance, [Kind.Stage, Kind.Smoother, Kind.Reconstruction]);
+        OfflineEstimates.MakeConsistent(p, variance, [Kind.Other, Kind.Smoother, Kind.Other]);
         Assert.Equal(before, variance);
     }
 
@@ -42,7 +42,7 @@ public sealed class OfflineEstimatesTests
     {
         Vec3[] p = [new(0.3, 0, 0), Vec3.Zero];
         double[] variance = [Sq(5), Sq(5)];
-        OfflineEstimates.MakeConsistent(p, variance, [Kind.Stage, Kind.Reconstruction]);
+        OfflineEstimates.MakeConsistent(p, variance, [Kind.Other, Kind.Other]);
         Assert.Equal(new[] { Sq(5), Sq(5) }, variance);
     }
 
@@ -53,7 +53,7 @@ public sealed class OfflineEstimatesTests
         // low-rank take is exact and sure. Two voices: nothing is blamed, so the fusion takes the reconstruction.
         Vec3[] p = [new(0.19, 0, 0), new(0.15, 0.01, 0), Vec3.Zero];
         double[] variance = [Sq(61), Sq(85), Sq(0.5)];
-        OfflineEstimates.MakeConsistent(p, variance, [Kind.Filter, Kind.Smoother, Kind.Reconstruction]);
+        OfflineEstimates.MakeConsistent(p, variance, [Kind.Filter, Kind.Smoother, Kind.Other]);
         Assert.Equal(Sq(0.5), variance[2], 15);
     }
 
@@ -62,7 +62,7 @@ public sealed class OfflineEstimatesTests
     {
         Vec3[] p = [new(0.2, 0, 0), new(0.2, 0.002, 0), new(0.005, 0, 0), new(0, 0.004, 0)];
         double[] variance = [Sq(8), Sq(6), Sq(10), Sq(12)];
-        OfflineEstimates.MakeConsistent(p, variance, [Kind.Filter, Kind.Smoother, Kind.Stage, Kind.Reconstruction]);
+        OfflineEstimates.MakeConsistent(p, variance, [Kind.Filter, Kind.Smoother, Kind.Other, Kind.Other]);
         var factor = variance[1] / Sq(6);
         Assert.True(factor > 10, $"smoother's variance raised {factor:F1} times");
         Assert.Equal(factor, variance[0] / Sq(8), 9);
@@ -84,7 +84,7 @@ public sealed class OfflineEstimatesTests
         {
             p[c] = new Vec3(rng.NextDouble() - 0.5, rng.NextDouble() - 0.5, rng.NextDouble() - 0.5) * spread;
             variance[c] = Sq(1 + 100 * rng.NextDouble());
-            kind[c] = (Kind)rng.Next(0, 4);
+            kind[c] = (Kind)rng.Next(0, 3);
         }
         var before = (double[])variance.Clone();
         OfflineEstimates.MakeConsistent(p, variance, kind);
