@@ -66,7 +66,8 @@ public sealed class RealTakeAccuracyTests
         // Repaired as it is, the serve's own glitches (RELB, RUPA and RFRM at frames 190 to 199 at 5 to 10 m/s, LWRA at
         // 400) are replaced. Three sudden accelerations of the racket arm fail the filter's jump test but keep their
         // distances to the markers that move with them: RWRA at 200 and 745, RELB at 570. Without the geometry's verdict
-        // they were replaced too (18 samples instead of 15).
+        // they were replaced too (18 samples instead of 15). RFRM at 199 (9 m/s, just after the source's own gap fill),
+        // on which the distances give no verdict, is let in by the rigid placement (13 samples instead of 14).
         using var dir = new TempDir();
         var report = dir.File("report.json");
         var (exit, _, error) = CliRunner.Run("repair", SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"),
@@ -75,7 +76,7 @@ public sealed class RealTakeAccuracyTests
         using var doc = JsonDocument.Parse(File.ReadAllText(report));
         var root = doc.RootElement;
         var corrected = root.GetProperty("totals").GetProperty("corrected").GetInt32();
-        Assert.True(corrected <= 15, $"{corrected} samples of the serve as recorded replaced");
+        Assert.True(corrected <= 13, $"{corrected} samples of the serve as recorded replaced");
         var acquitted = root.GetProperty("events").EnumerateArray()
             .Where(e => e.GetProperty("kind").GetString() == "jump-acquitted")
             .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
@@ -83,6 +84,7 @@ public sealed class RealTakeAccuracyTests
         Assert.Contains(("Derrick:RWRA", 200), acquitted);
         Assert.Contains(("Derrick:RELB", 570), acquitted);
         Assert.Contains(("Derrick:RWRA", 745), acquitted);
+        Assert.Contains(("Derrick:RFRM", 199), acquitted);
     }
 
     [Fact]
@@ -122,6 +124,30 @@ public sealed class RealTakeAccuracyTests
 
     /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
+    [Fact]
+    public void TennisServe_WristAccelerationAfterAnUnrelatedGap_IsLetInByTheRigidPlacement()
+    {
+        // The trunk's T10 hidden from frame 149 to 198. RWRA at 200 (10 m/s, 140 mm from a prediction that the source's
+        // gap-filled stretch at 197 and 198 bent) fails the jump test; with T10 just back, its partners' distances cannot
+        // tell, and it was replaced for 3 frames, 94 to 134 mm off. The markers that moved rigidly with it place it at the
+        // measurement (0.6 against 304 for the prediction): it is let in, and every sample after it passes unchanged.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var trunk = take.IndexOf("Derrick:T10");
+        var wrist = take.IndexOf("Derrick:RWRA");
+        for (var f = 149; f < 199; f++)
+        {
+            take.Set(f, trunk, Vec3.Missing);
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        for (var f = 199; f < 230; f++)
+        {
+            Assert.True(result.Output.Get(f, wrist) == truth.Get(f, wrist),
+                $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + wrist]}, {(result.Output.Get(f, wrist) - truth.Get(f, wrist)).Length * 1000:F1} mm off");
+        }
+        Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == wrist && e.FrameNumber == truth.FrameNumber(200));
+    }
+
     private static (Take Truth, Take Take, int Marker, RepairResult Result) RepairTennisSpike(string marker, int from, int to, Vec3 offset)
     {
         var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));

@@ -546,7 +546,7 @@ public sealed class RepairSession
             if (_doubtful[i]) // the jump test, as the loop above found it
             {
                 if (_runs.RunLength(i) == 0 && !BackOnEarlierTrack(i, ctx.TimeSeconds, ctx.Raw[i])
-                    && ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) > 0)
+                    && AcquittedByGeometry(i))
                 {
                     // (A marker back on the track it had before a suspicious acceptance is the late jump's, below.)
                     Acquit(i);
@@ -992,6 +992,26 @@ public sealed class RepairSession
             return (z - last) / _detectDt;
         }
         return t > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i];
+    }
+
+    /// <summary>A measurement that failed the jump test is let in when the partners' distances back it against the
+    /// prediction, or, when they cannot tell, when the markers that moved rigidly with it since its last trusted frame place
+    /// it within the gate of the measurement and the prediction outside it, four times as far. On the tennis serve the
+    /// racket wrist's RWRA at frame 200 (10 m/s, 140 mm from a prediction that a source-filled stretch bent) was let in
+    /// by the distances when the take was repaired as recorded, and replaced when an unrelated trunk marker had just come
+    /// back from a gap and the distances could not tell; the placement, 0.6 against 304, backed it in both. Over the
+    /// serve's realtime evaluation (seeds 1 to 3) it cut the clean samples changed from 1222/1231/1226 to 1146/1148/1142.</summary>
+    private bool AcquittedByGeometry(int i)
+    {
+        var verdict = _ctx.GeometryVerdict(i, _ctx.PredictedPosition[i]);
+        if (verdict != 0)
+        {
+            return verdict > 0;
+        }
+        var gate = Options.InnovationGateChiSquare;
+        return _swapGeometry is not null
+            && _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
+            && measured <= gate && predicted > gate && measured * PlaceAcceptDistanceRatio2 < predicted;
     }
 
     /// <summary>Marker <paramref name="i"/>'s partners' distances back its prediction against its measurement
