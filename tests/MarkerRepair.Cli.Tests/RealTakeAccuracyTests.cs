@@ -66,8 +66,9 @@ public sealed class RealTakeAccuracyTests
         // Repaired as it is, the serve's own glitches (RELB, RUPA and RFRM at frames 190 to 199 at 5 to 10 m/s, LWRA at
         // 400) are replaced. Three sudden accelerations of the racket arm fail the filter's jump test but keep their
         // distances to the markers that move with them: RWRA at 200 and 745, RELB at 570. Without the geometry's verdict
-        // they were replaced too (18 samples instead of 15). RFRM at 199 (9 m/s, just after the source's own gap fill),
-        // on which the distances give no verdict, is let in by the rigid placement (13 samples instead of 14).
+        // they were replaced too (18 samples instead of 15). RFRM at 199 and RWRA at 200 (9 and 10 m/s, each just after
+        // a run of its own accepted as motion) now pass the jump test: a track restarted on evidence of fast motion keeps
+        // the accelerations it has shown (13 samples instead of 14).
         using var dir = new TempDir();
         var report = dir.File("report.json");
         var (exit, _, error) = CliRunner.Run("repair", SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"),
@@ -81,10 +82,14 @@ public sealed class RealTakeAccuracyTests
             .Where(e => e.GetProperty("kind").GetString() == "jump-acquitted")
             .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
             .ToList();
-        Assert.Contains(("Derrick:RWRA", 200), acquitted);
         Assert.Contains(("Derrick:RELB", 570), acquitted);
         Assert.Contains(("Derrick:RWRA", 745), acquitted);
-        Assert.Contains(("Derrick:RFRM", 199), acquitted);
+        var jumps = root.GetProperty("events").EnumerateArray()
+            .Where(e => e.GetProperty("kind").GetString() == "jump")
+            .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
+            .ToList();
+        Assert.DoesNotContain(("Derrick:RWRA", 200), jumps);
+        Assert.DoesNotContain(("Derrick:RFRM", 199), jumps);
     }
 
     [Fact]
@@ -125,27 +130,54 @@ public sealed class RealTakeAccuracyTests
     /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     [Fact]
-    public void TennisServe_WristAccelerationAfterAnUnrelatedGap_IsLetInByTheRigidPlacement()
+    public void TennisServe_ElbowAccelerationAfterItsNeighboursGap_IsLetInByTheRigidPlacement()
     {
-        // The trunk's T10 hidden from frame 149 to 198. RWRA at 200 (10 m/s, 140 mm from a prediction that the source's
-        // gap-filled stretch at 197 and 198 bent) fails the jump test; with T10 just back, its partners' distances cannot
-        // tell, and it was replaced for 3 frames, 94 to 134 mm off. The markers that moved rigidly with it place it at the
-        // measurement (0.6 against 304 for the prediction): it is let in, and every sample after it passes unchanged.
+        // RUPA hidden from frame 187 to 192 (6 frames). RELB at 199 (7.5 m/s, in the serve's fastest phase, after the
+        // take's own glitches at 195 and 196) fails the jump test, and with RUPA just back its partners' distances cannot
+        // tell: it was replaced, 18.7 mm off. The markers that moved rigidly with it place it at the measurement and the
+        // prediction far off: it is let in, and every sample after it passes unchanged.
         var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
         var take = truth.Clone();
-        var trunk = take.IndexOf("Derrick:T10");
-        var wrist = take.IndexOf("Derrick:RWRA");
-        for (var f = 149; f < 199; f++)
+        var upperArm = take.IndexOf("Derrick:RUPA");
+        var elbow = take.IndexOf("Derrick:RELB");
+        for (var f = 187; f < 193; f++)
         {
-            take.Set(f, trunk, Vec3.Missing);
+            take.Set(f, upperArm, Vec3.Missing);
         }
         var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
-        for (var f = 199; f < 230; f++)
+        for (var f = 197; f < 230; f++)
+        {
+            Assert.True(result.Output.Get(f, elbow) == truth.Get(f, elbow),
+                $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + elbow]}, {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
+        }
+        Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == elbow && e.FrameNumber == truth.FrameNumber(199));
+    }
+
+    [Fact]
+    public void TennisServe_WristBackOnItsTrackAtTenMetresPerSecond_KeepsItsAccelerationsThroughTheRestart()
+    {
+        // 12 markers hidden from frame 199 (the multi-marker scenario at seed 1), among them RWRA's partners RWRB and
+        // RFIN. RWRA's own samples at 197 and 198 are the source's straight-line gap fill; 197 is rejected and the run is
+        // accepted as motion at 198, restarting the filter. With its acceleration variance reset to the initial
+        // 10 m/s^2, the wrist's next real measurement at 200 (10 m/s on an arc of 330 m/s^2) failed the jump test and
+        // was replaced, 140 mm off, with no partner left to acquit it. It keeps the accelerations it has shown now.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        foreach (var name in new[] { "C7", "CLAV", "LANK", "LHEE", "LTHI", "RFIN", "RSHO", "RTHI", "RUPA", "RWRB", "STRN", "T10" })
+        {
+            var m = take.IndexOf("Derrick:" + name);
+            for (var f = 199; f < 299; f++)
+            {
+                take.Set(f, m, Vec3.Missing);
+            }
+        }
+        var wrist = take.IndexOf("Derrick:RWRA");
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        for (var f = 198; f < 230; f++)
         {
             Assert.True(result.Output.Get(f, wrist) == truth.Get(f, wrist),
                 $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + wrist]}, {(result.Output.Get(f, wrist) - truth.Get(f, wrist)).Length * 1000:F1} mm off");
         }
-        Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == wrist && e.FrameNumber == truth.FrameNumber(200));
     }
 
     private static (Take Truth, Take Take, int Marker, RepairResult Result) RepairTennisSpike(string marker, int from, int to, Vec3 offset)

@@ -43,6 +43,16 @@ internal sealed class AdaptiveAcceleration
     /// <summary>Back to the initial value (a new or re-initialised marker).</summary>
     public void Reset(int marker) => _variance[marker] = _initial;
 
+    /// <summary>Back to at least the initial value, keeping a larger one (a track restarted on a measurement of a marker
+    /// still in view: its accelerations have not changed).</summary>
+    public void ResetAtLeast(int marker)
+    {
+        if (_variance[marker] < _initial)
+        {
+            _variance[marker] = _initial;
+        }
+    }
+
     /// <summary>Every marker back to the initial value.</summary>
     public void ResetAll() => Array.Fill(_variance, _initial);
 

@@ -72,6 +72,7 @@ public sealed class RepairSession
     private readonly double[] _runDeviation;
     private readonly bool[] _doubtful;
     private readonly bool[] _holdRun;
+    private readonly bool[] _fastRestart; // this frame's restart is on evidence of fast motion (acquittal, reacquisition)
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
     private readonly bool[] _reinit;
@@ -164,6 +165,7 @@ public sealed class RepairSession
         _runDeviation = new double[_n];
         _doubtful = new bool[_n];
         _holdRun = new bool[_n];
+        _fastRestart = new bool[_n];
         _ctx.Geometry = _swapGeometry;
         _ctx.Doubtful = _doubtful;
         _ownD2 = new double[_n];
@@ -371,6 +373,7 @@ public sealed class RepairSession
             ctx.Raw[i] = has ? p : Vec3.Missing;
             ctx.StatusArray[i] = has ? MeasurementStatus.Accepted : MeasurementStatus.Missing;
             _reinit[i] = false;
+            _fastRestart[i] = false;
             ctx.ConfirmedMotion[i] = false;
             _suspicious[i] = false;
             _newPartner[i] = -1;
@@ -963,6 +966,7 @@ public sealed class RepairSession
         ctx.AddEvent(decision == ReacquireDecision.AcceptStep ? RepairEventKind.StepAccepted : RepairEventKind.Reacquired, i, -1, _runs.RunLength(i));
         ctx.ConfirmedMotion[i] = true;
         _reinit[i] = true;
+        _fastRestart[i] = true;
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
     }
@@ -997,10 +1001,9 @@ public sealed class RepairSession
     /// <summary>A measurement that failed the jump test is let in when the partners' distances back it against the
     /// prediction, or, when they cannot tell, when the markers that moved rigidly with it since its last trusted frame place
     /// it within the gate of the measurement and the prediction outside it, four times as far. On the tennis serve the
-    /// racket wrist's RWRA at frame 200 (10 m/s, 140 mm from a prediction that a source-filled stretch bent) was let in
-    /// by the distances when the take was repaired as recorded, and replaced when an unrelated trunk marker had just come
-    /// back from a gap and the distances could not tell; the placement, 0.6 against 304, backed it in both. Over the
-    /// serve's realtime evaluation (seeds 1 to 3) it cut the clean samples changed from 1222/1231/1226 to 1146/1148/1142.</summary>
+    /// racket arm's RELB at frame 199 (7.5 m/s, just after the take's own glitches there) failed the jump test whenever
+    /// RUPA, its neighbour on the upper arm, had just come back from a gap and the distances could not tell; the
+    /// placement backs it.</summary>
     private bool AcquittedByGeometry(int i)
     {
         var verdict = _ctx.GeometryVerdict(i, _ctx.PredictedPosition[i]);
@@ -1050,6 +1053,7 @@ public sealed class RepairSession
         ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
         _suspectValid[i] = false;
         ctx.ConfirmedMotion[i] = true;
+        _fastRestart[i] = true;
         Restart(i, _measuredLast[i] && ctx.TimeSeconds > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i]);
     }
 
@@ -1158,7 +1162,17 @@ public sealed class RepairSession
                     f.Initialize(z, v, _r, 0, _ks.InitialVelocityVariance);
                     _filterStartTick[i] = _tick;
                     _sampler.Clear(i);
-                    _acceleration.Reset(i);
+                    if (_reinit[i] && _fastRestart[i] && ctx.TrackedArray[i] && _predictionValid[i])
+                    {
+                        // Restarted because the marker was found to move fast (acquitted, or a run accepted as motion):
+                        // it keeps the accelerations it has shown. Reset to the initial 10 m/s^2, the tennis serve's
+                        // racket wrist, back at 10 m/s on an arc of 330 m/s^2, failed the jump test on its next frame.
+                        _acceleration.ResetAtLeast(i);
+                    }
+                    else
+                    {
+                        _acceleration.Reset(i);
+                    }
                     if (!_reinit[i])
                     {
                         _suspectValid[i] = false;
