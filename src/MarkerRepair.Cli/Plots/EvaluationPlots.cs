@@ -51,7 +51,8 @@ internal static class EvaluationPlots
                 plot.YLabel("RMSE over corrupted samples (mm)");
             }
             plot.Title($"evaluate: {ScenarioNames.Name(scenario)} ({report.FrameRateHz:0.###} Hz, seed {report.Seed})");
-            plot.ShowLegend();
+            // Errors grow with the gap length: the upper left corner is where the lines are not.
+            plot.ShowLegend(Alignment.UpperLeft);
             plot.SavePng(path, 1000, 650);
             written.Add(path);
         }
