@@ -180,6 +180,30 @@ public sealed class RealTakeAccuracyTests
         }
     }
 
+    [Fact]
+    public void TennisServe_BackMarkerHiddenEarly_IsNotTakenByAFillThatDisagreesWithTheOthers()
+    {
+        // RBAK hidden for a second from frame 106, while the body model is still being learned (2 s into the take). The
+        // skeleton's and the rigid fits' placements were hundreds of millimetres off while stating tens, and took the
+        // fusion with them: 285 mm RMSE. The offers' consistency test, with the filter's extrapolation deciding between
+        // two, takes the weight from the one that disagrees.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var back = take.IndexOf("Derrick:RBAK");
+        for (var f = 106; f < 156; f++)
+        {
+            take.Set(f, back, Vec3.Missing);
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var se = 0.0;
+        for (var f = 106; f < 156; f++)
+        {
+            se += (result.Output.Get(f, back) - truth.Get(f, back)).LengthSquared;
+        }
+        var rmse = Math.Sqrt(se / 50);
+        Assert.True(rmse < 0.1, $"{rmse * 1000:F1} mm RMSE over the gap");
+    }
+
     private static (Take Truth, Take Take, int Marker, RepairResult Result) RepairTennisSpike(string marker, int from, int to, Vec3 offset)
     {
         var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));

@@ -25,6 +25,15 @@ public sealed class RepairContext
     internal readonly bool[] OfferFromFullFit;
     internal readonly bool[] ConfirmedMotion;
     internal readonly RepairEventBuffer EventBuffer;
+
+    /// <summary>Offers kept one by one per marker (at most this many), beside their running combination, for the
+    /// consistency test (<see cref="OfferConsistencyStage"/>).</summary>
+    internal const int OfferSlots = 4;
+
+    internal readonly Vec3[] SlotPosition;
+    internal readonly double[] SlotSd;
+    internal readonly SampleProvenance[] SlotSource;
+    internal readonly byte[] SlotCount;
     private readonly string[] _names;
 
     internal RepairContext(string[] markerNames, RepairOptions options, double frameRateHz, int eventCapacity)
@@ -46,6 +55,10 @@ public sealed class RepairContext
         OfferFromFullFit = new bool[n];
         ConfirmedMotion = new bool[n];
         EventBuffer = new RepairEventBuffer(eventCapacity);
+        SlotPosition = new Vec3[n * OfferSlots];
+        SlotSd = new double[n * OfferSlots];
+        SlotSource = new SampleProvenance[n * OfferSlots];
+        SlotCount = new byte[n];
     }
 
     /// <summary>Marker labels of the layout, in slot order.</summary>
@@ -165,6 +178,15 @@ public sealed class RepairContext
         {
             return false;
         }
+        var slots = SlotCount[marker];
+        if (slots < OfferSlots)
+        {
+            var at = (marker * OfferSlots) + slots;
+            SlotPosition[at] = positionMetres;
+            SlotSd[at] = sdMetres;
+            SlotSource[at] = source;
+            SlotCount[marker] = (byte)(slots + 1);
+        }
         if (!float.IsNaN(OfferSd[marker]))
         {
             // A second opinion: the inverse-variance combination of the two.
@@ -252,5 +274,6 @@ public sealed class RepairContext
     internal void ClearOffers()
     {
         Array.Fill(OfferSd, float.NaN);
+        Array.Clear(SlotCount);
     }
 }

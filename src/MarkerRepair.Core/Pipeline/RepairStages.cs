@@ -86,6 +86,7 @@ public static class RepairStages
         list.AddRange(stages);
         var donors = new DonorFillStage(markerCount, frameRateHz, options);
         list.Add(donors);
+        list.Add(new OfferConsistencyStage());
         list.Add(new DistanceGuardStage(donors));
         return list;
     }

@@ -151,10 +151,12 @@ public sealed class OnlineModelTests
         var names = Walk.Value.Truth.MarkerNames;
         foreach (var stages in new[] { RepairStages.ForLayout(names, 120, null), RepairStages.ForLayout(names, 120, CalibratedFigure.Model) })
         {
-            // Relabel, rigid body, skeleton; then the donor fill and its guard, once each.
-            Assert.Equal(5, stages.Count);
+            // Relabel, rigid body, skeleton; then the donor fill, the offers' consistency test and the guard, once each.
+            Assert.Equal(6, stages.Count);
             Assert.Single(stages.OfType<DonorFillStage>());
+            Assert.Single(stages.OfType<OfferConsistencyStage>());
             Assert.Single(stages.OfType<DistanceGuardStage>());
+            Assert.True(stages.ToList().IndexOf(stages.OfType<OfferConsistencyStage>().Single()) < stages.ToList().IndexOf(stages.OfType<DistanceGuardStage>().Single()));
             Assert.Equal(FrameStagePoint.Skeleton, stages[^1].Point);
         }
         Assert.NotNull(RepairStages.ForTake(RepairMode.Realtime, null));
@@ -163,10 +165,10 @@ public sealed class OnlineModelTests
     }
 
     [Fact]
-    public void WithDonorFill_AddsTheFillAndItsGuard_ExceptForAVeryLargeLayout()
+    public void WithDonorFill_AddsTheFillTheConsistencyTestAndTheGuard_ExceptForAVeryLargeLayout()
     {
         IReadOnlyList<IFrameStage> none = [];
-        Assert.Equal(2, RepairStages.WithDonorFill(none, 41, 120).Count);
+        Assert.Equal(3, RepairStages.WithDonorFill(none, 41, 120).Count);
         Assert.Same(none, RepairStages.WithDonorFill(none, RepairStages.MaxDonorFillMarkers + 1, 120));
     }
 
