@@ -127,8 +127,6 @@ public sealed class RealTakeAccuracyTests
         }
     }
 
-    /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame
-    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     [Fact]
     public void TennisServe_ElbowAccelerationAfterItsNeighboursGap_IsLetInByTheRigidPlacement()
     {
@@ -201,9 +199,11 @@ public sealed class RealTakeAccuracyTests
             se += (result.Output.Get(f, back) - truth.Get(f, back)).LengthSquared;
         }
         var rmse = Math.Sqrt(se / 50);
-        Assert.True(rmse < 0.1, $"{rmse * 1000:F1} mm RMSE over the gap");
+        Assert.True(rmse < 0.075, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
+    /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame
+    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     private static (Take Truth, Take Take, int Marker, RepairResult Result) RepairTennisSpike(string marker, int from, int to, Vec3 offset)
     {
         var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));

@@ -16,7 +16,11 @@ namespace MarkerRepair.Core.Pipeline;
 /// wrong their difference does not tell. The filter's extrapolation decides when it sides clearly with one: within the
 /// limit of it, and beyond the trigger of the other. The other's variance is raised until the two agree to the limit.</item>
 /// </list>
-/// The combined offer is then rebuilt from the raised variances, as <see cref="RepairContext.OfferEstimate"/> built it.
+/// The combined offer is then rebuilt from the raised variances, as <see cref="RepairContext.OfferEstimate"/> built it
+/// (left alone when a marker had more offers than are kept). Within a gap the filter is fed the fused fills, so its
+/// extrapolation is the fused track's own: a wrong first choice could reinforce itself. Judging pairs only where the
+/// filter has not been fed since the marker's last measurement lost most of what the rule gains on the tennis
+/// serve (geometric mean of realtime RMSE 1.024 to 1.028 of the rule's, seeds 1 to 3) and gained the synthetic take 0.6%.
 /// Why: on the tennis serve the skeleton placed a hidden C7 600 mm off while stating 55 mm per axis, beside a donor fill
 /// 44 mm off stating 32 mm, and the inverse-variance fusion of the two was 150 mm off; early in the take a rigid fill
 /// from a trunk segment still being learned was 300 mm off while stating 13 mm. Allocation-free; not thread-safe.
@@ -46,8 +50,9 @@ internal sealed class OfferConsistencyStage : IFrameStage
         for (var i = 0; i < counts.Length; i++)
         {
             var count = (int)counts[i];
-            if (count < 2)
+            if (count < 2 || count > RepairContext.OfferSlots)
             {
+                // (More offers than are kept: the combination could not be rebuilt; left as it is.)
                 continue;
             }
             var at = i * RepairContext.OfferSlots;
@@ -108,10 +113,14 @@ internal sealed class OfferConsistencyStage : IFrameStage
     {
         var at = i * RepairContext.OfferSlots;
         var changed = false;
+        var fullFitRaised = false;
+        var fullFitSlot = context.FullFitSlot[i];
         for (var q = 0; q < p.Length; q++)
         {
             var sd = Math.Max(context.SlotSd[at + q], MinSdMetres);
-            changed |= variance[q] > sd * sd * (1 + 1e-9);
+            var raised = variance[q] > sd * sd * (1 + 1e-9);
+            changed |= raised;
+            fullFitRaised |= raised && q == fullFitSlot;
         }
         if (!changed)
         {
@@ -119,21 +128,25 @@ internal sealed class OfferConsistencyStage : IFrameStage
         }
         var position = p[0];
         var combined = Math.Sqrt(variance[0]);
-        var source = context.SlotSource[at];
+        var winner = 0;
         for (var q = 1; q < p.Length; q++)
         {
             var sd = Math.Sqrt(variance[q]);
             if (sd < combined)
             {
-                source = context.SlotSource[at + q];
+                winner = q;
             }
             position = RepairContext.Combine(position, combined, p[q], sd, out combined);
         }
         context.OfferPosition[i] = position;
         context.OfferSd[i] = (float)combined;
-        context.OfferSource[i] = source;
-        // A fit found inconsistent no longer overrules the filter for a rejected measurement.
-        context.OfferFromFullFit[i] = false;
+        context.OfferSource[i] = context.SlotSource[at + winner];
+        if (fullFitRaised || winner != fullFitSlot)
+        {
+            // A full fit found inconsistent (or no longer the offer that carries the most weight) no longer overrules
+            // the filter for a rejected measurement.
+            context.OfferFromFullFit[i] = false;
+        }
     }
 
     /// <summary>Floor of an offer's standard deviation here, metres (1 um).</summary>

@@ -33,7 +33,11 @@ public sealed class RepairContext
     internal readonly Vec3[] SlotPosition;
     internal readonly double[] SlotSd;
     internal readonly SampleProvenance[] SlotSource;
+
+    /// <summary>Per marker: how many offers it had this frame (all of them, though only the first
+    /// <see cref="OfferSlots"/> are kept), and which kept one <see cref="MarkOfferFromFullFit"/> marked (-1: none).</summary>
     internal readonly byte[] SlotCount;
+    internal readonly sbyte[] FullFitSlot;
     private readonly string[] _names;
 
     internal RepairContext(string[] markerNames, RepairOptions options, double frameRateHz, int eventCapacity)
@@ -59,6 +63,7 @@ public sealed class RepairContext
         SlotSd = new double[n * OfferSlots];
         SlotSource = new SampleProvenance[n * OfferSlots];
         SlotCount = new byte[n];
+        FullFitSlot = new sbyte[n];
     }
 
     /// <summary>Marker labels of the layout, in slot order.</summary>
@@ -185,6 +190,9 @@ public sealed class RepairContext
             SlotPosition[at] = positionMetres;
             SlotSd[at] = sdMetres;
             SlotSource[at] = source;
+        }
+        if (slots < byte.MaxValue)
+        {
             SlotCount[marker] = (byte)(slots + 1);
         }
         if (!float.IsNaN(OfferSd[marker]))
@@ -265,7 +273,12 @@ public sealed class RepairContext
     /// <summary>Marks the current best offer of <paramref name="marker"/> as a rigid fit to three or more of its
     /// segment's accepted measurements in this frame: the fusion then prefers it to the filter's extrapolation
     /// for a rejected measurement.</summary>
-    internal void MarkOfferFromFullFit(int marker) => OfferFromFullFit[marker] = true;
+    internal void MarkOfferFromFullFit(int marker)
+    {
+        OfferFromFullFit[marker] = true;
+        var slot = SlotCount[marker] - 1;
+        FullFitSlot[marker] = (sbyte)(slot is >= 0 and < OfferSlots ? slot : -1);
+    }
 
     /// <summary>Records an event for the current frame (false when the frame's event buffer is full).</summary>
     public bool AddEvent(RepairEventKind kind, int marker, int otherMarker = -1, int frames = 0) =>
@@ -275,5 +288,6 @@ public sealed class RepairContext
     {
         Array.Fill(OfferSd, float.NaN);
         Array.Clear(SlotCount);
+        Array.Fill(FullFitSlot, (sbyte)-1);
     }
 }

@@ -72,7 +72,7 @@ public sealed class RepairSession
     private readonly double[] _runDeviation;
     private readonly bool[] _doubtful;
     private readonly bool[] _holdRun;
-    private readonly bool[] _fastRestart; // this frame's restart is on evidence of fast motion (acquittal, reacquisition)
+    private readonly bool[] _fastRestart; // this frame's restart is on evidence of fast motion (acquittal, reacquisition) of a marker seen last frame
     private readonly double[] _ownD2;
     private readonly double[] _gateExtra;
     private readonly bool[] _reinit;
@@ -930,6 +930,7 @@ public sealed class RepairSession
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
             _suspectValid[i] = false;
             ctx.ConfirmedMotion[i] = true;
+            _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
             Restart(i, RestartVelocity(i, z, t));
             return;
         }
@@ -966,7 +967,7 @@ public sealed class RepairSession
         ctx.AddEvent(decision == ReacquireDecision.AcceptStep ? RepairEventKind.StepAccepted : RepairEventKind.Reacquired, i, -1, _runs.RunLength(i));
         ctx.ConfirmedMotion[i] = true;
         _reinit[i] = true;
-        _fastRestart[i] = true;
+        _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
     }
@@ -1053,7 +1054,7 @@ public sealed class RepairSession
         ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
         _suspectValid[i] = false;
         ctx.ConfirmedMotion[i] = true;
-        _fastRestart[i] = true;
+        _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
         Restart(i, _measuredLast[i] && ctx.TimeSeconds > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i]);
     }
 
@@ -1164,8 +1165,8 @@ public sealed class RepairSession
                     _sampler.Clear(i);
                     if (_reinit[i] && _fastRestart[i] && ctx.TrackedArray[i] && _predictionValid[i])
                     {
-                        // Restarted because the marker was found to move fast (acquitted, or a run accepted as motion):
-                        // it keeps the accelerations it has shown. Reset to the initial 10 m/s^2, the tennis serve's
+                        // Restarted because a marker seen in the previous frame was found to move fast (acquitted, a run
+                        // ended by its rigid placement, or a run accepted as motion): it keeps the accelerations it has shown. Reset to the initial 10 m/s^2, the tennis serve's
                         // racket wrist, back at 10 m/s on an arc of 330 m/s^2, failed the jump test on its next frame.
                         _acceleration.ResetAtLeast(i);
                     }

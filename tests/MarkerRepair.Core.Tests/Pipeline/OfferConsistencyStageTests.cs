@@ -62,19 +62,72 @@ public sealed class OfferConsistencyStageTests
     }
 
     [Fact]
-    public void TwoOffersWithinTheTrigger_AreAveragedAsBefore_WhateverTheFilterSays()
+    public void TwoOffersWithinTheTrigger_AreCombinedAsBefore_EvenWhenTheFilterSidesWithOne()
     {
-        // 5 sd apart (squared per axis over summed variance: 25/3 ... well under 36): two estimates erring to opposite
-        // sides are best averaged.
+        // 50 mm apart with 10 and 2 mm per axis: 8 in the test's units, over the limit (4) but under the pair trigger
+        // (36). The filter sits on the first and far from the second (beyond the trigger): with the limit as the
+        // trigger the second would be blamed. Two such fills, often erring to opposite sides, are left to the fusion.
         var context = Context();
-        context.OfferEstimate(0, new Vec3(-0.02, 0, 0), 0.010, SampleProvenance.RigidBody);
-        context.OfferEstimate(0, new Vec3(0.03, 0, 0), 0.010, SampleProvenance.Skeleton);
+        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
+        context.OfferEstimate(0, new Vec3(0.05, 0, 0), 0.002, SampleProvenance.Skeleton);
         var before = context.OfferPosition[0];
-        Predict(context, new Vec3(-0.02, 0, 0), 0.001);
+        Predict(context, Vec3.Zero, 0.001);
 
         new OfferConsistencyStage().Process(new MarkerFrame(1), context);
 
         Assert.Equal(before, context.OfferPosition[0]);
+        var p = new[] { Vec3.Zero, new Vec3(0.05, 0, 0) };
+        var v = new[] { 1e-4, 4e-6 };
+        Assert.False(OfferConsistencyStage.JudgePair(p, v, Vec3.Zero, 0.001));
+    }
+
+    [Fact]
+    public void TheFullFitThatTheFilterBacks_KeepsItsRightToOverruleTheFilter()
+    {
+        // A full rigid fit (first, 5 mm) and a skeleton placement 600 mm off: the skeleton is blamed, the fit keeps its mark.
+        var context = Context();
+        context.OfferEstimate(0, Vec3.Zero, 0.005, SampleProvenance.RigidBody);
+        context.MarkOfferFromFullFit(0);
+        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.055, SampleProvenance.Skeleton);
+        Assert.True(context.OfferFromFullFit[0]);
+        Predict(context, new Vec3(0.002, 0, 0), 0.01);
+
+        new OfferConsistencyStage().Process(new MarkerFrame(1), context);
+
+        Assert.True(context.OfferPosition[0].X < 0.005, $"{context.OfferPosition[0].X}");
+        Assert.True(context.OfferFromFullFit[0]);
+        Assert.Equal(SampleProvenance.RigidBody, context.OfferSource[0]);
+    }
+
+    [Fact]
+    public void MoreOffersThanAreKept_LeaveTheCombinationAlone()
+    {
+        var context = Context();
+        for (var k = 0; k < RepairContext.OfferSlots; k++)
+        {
+            context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
+        }
+        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.001, SampleProvenance.Skeleton);
+        var before = context.OfferPosition[0];
+        Predict(context, Vec3.Zero, 0.01);
+
+        new OfferConsistencyStage().Process(new MarkerFrame(1), context);
+
+        Assert.Equal(before, context.OfferPosition[0]);
+        Assert.Equal(RepairContext.OfferSlots + 1, context.SlotCount[0]);
+    }
+
+    [Fact]
+    public void TheSlotsStartEmptyEveryFrame()
+    {
+        var context = Context();
+        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
+        context.MarkOfferFromFullFit(0);
+        Assert.Equal(1, context.SlotCount[0]);
+        Assert.Equal(0, context.FullFitSlot[0]);
+        context.ClearOffers();
+        Assert.Equal(0, context.SlotCount[0]);
+        Assert.Equal(-1, context.FullFitSlot[0]);
     }
 
     [Fact]
