@@ -134,20 +134,9 @@ public sealed class RealTakeAccuracyTests
         // take's own glitches at 195 and 196) fails the jump test, and with RUPA just back its partners' distances cannot
         // tell: it was replaced, 18.7 mm off. The markers that moved rigidly with it place it at the measurement and the
         // prediction far off: it is let in, and every sample after it passes unchanged.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var upperArm = take.IndexOf("Derrick:RUPA");
-        var elbow = take.IndexOf("Derrick:RELB");
-        for (var f = 187; f < 193; f++)
-        {
-            take.Set(f, upperArm, Vec3.Missing);
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
-        for (var f = 197; f < 230; f++)
-        {
-            Assert.True(result.Output.Get(f, elbow) == truth.Get(f, elbow),
-                $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + elbow]}, {(result.Output.Get(f, elbow) - truth.Get(f, elbow)).Length * 1000:F1} mm off");
-        }
+        var (truth, result) = RepairTennisWithHidden(["RUPA"], 187, 193);
+        var elbow = truth.IndexOf("Derrick:RELB");
+        AssertPassesUnchanged(truth, result, elbow, 197, 230);
         Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == elbow && e.FrameNumber == truth.FrameNumber(199));
     }
 
@@ -159,23 +148,8 @@ public sealed class RealTakeAccuracyTests
         // accepted as motion at 198, restarting the filter. With its acceleration variance reset to the initial
         // 10 m/s^2, the wrist's next real measurement at 200 (10 m/s on an arc of 330 m/s^2) failed the jump test and
         // was replaced, 140 mm off, with no partner left to acquit it. It keeps the accelerations it has shown now.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        foreach (var name in new[] { "C7", "CLAV", "LANK", "LHEE", "LTHI", "RFIN", "RSHO", "RTHI", "RUPA", "RWRB", "STRN", "T10" })
-        {
-            var m = take.IndexOf("Derrick:" + name);
-            for (var f = 199; f < 299; f++)
-            {
-                take.Set(f, m, Vec3.Missing);
-            }
-        }
-        var wrist = take.IndexOf("Derrick:RWRA");
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
-        for (var f = 198; f < 230; f++)
-        {
-            Assert.True(result.Output.Get(f, wrist) == truth.Get(f, wrist),
-                $"frame {f}: {result.Output.Provenance![(f * take.MarkerCount) + wrist]}, {(result.Output.Get(f, wrist) - truth.Get(f, wrist)).Length * 1000:F1} mm off");
-        }
+        var (truth, result) = RepairTennisWithHidden(["C7", "CLAV", "LANK", "LHEE", "LTHI", "RFIN", "RSHO", "RTHI", "RUPA", "RWRB", "STRN", "T10"], 199, 299);
+        AssertPassesUnchanged(truth, result, truth.IndexOf("Derrick:RWRA"), 198, 230);
     }
 
     [Fact]
@@ -185,14 +159,8 @@ public sealed class RealTakeAccuracyTests
         // skeleton's and the rigid fits' placements were hundreds of millimetres off while stating tens, and took the
         // fusion with them: 285 mm RMSE. The offers' consistency test, with the filter's extrapolation deciding between
         // two, takes the weight from the one that disagrees.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var back = take.IndexOf("Derrick:RBAK");
-        for (var f = 106; f < 156; f++)
-        {
-            take.Set(f, back, Vec3.Missing);
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, result) = RepairTennisWithHidden(["RBAK"], 106, 156);
+        var back = truth.IndexOf("Derrick:RBAK");
         var se = 0.0;
         for (var f = 106; f < 156; f++)
         {
@@ -200,6 +168,34 @@ public sealed class RealTakeAccuracyTests
         }
         var rmse = Math.Sqrt(se / 50);
         Assert.True(rmse < 0.075, $"{rmse * 1000:F1} mm RMSE over the gap");
+    }
+
+    /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
+    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
+    private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)
+    {
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        foreach (var name in names)
+        {
+            var m = take.IndexOf("Derrick:" + name);
+            for (var f = from; f < to; f++)
+            {
+                take.Set(f, m, Vec3.Missing);
+            }
+        }
+        return (truth, TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null)));
+    }
+
+    /// <summary>Marker <paramref name="marker"/>'s output equals the truth bit for bit from frame <paramref name="from"/>
+    /// to before <paramref name="to"/>.</summary>
+    private static void AssertPassesUnchanged(Take truth, RepairResult result, int marker, int from, int to)
+    {
+        for (var f = from; f < to; f++)
+        {
+            Assert.True(result.Output.Get(f, marker) == truth.Get(f, marker),
+                $"frame {f}: {result.Output.Provenance![(f * truth.MarkerCount) + marker]}, {(result.Output.Get(f, marker) - truth.Get(f, marker)).Length * 1000:F1} mm off");
+        }
     }
 
     /// <summary>The tennis serve with <paramref name="marker"/> displaced by <paramref name="offset"/> (metres) from frame

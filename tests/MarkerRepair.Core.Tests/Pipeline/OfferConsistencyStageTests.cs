@@ -17,6 +17,15 @@ public sealed class OfferConsistencyStageTests
         return context;
     }
 
+    /// <summary>A context with a donor-like fill at the origin (10 mm per axis) and a skeleton placement 600 mm off (55 mm).</summary>
+    private static RepairContext FarPair()
+    {
+        var context = Context();
+        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
+        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.055, SampleProvenance.Skeleton);
+        return context;
+    }
+
     private static void Predict(RepairContext context, Vec3 at, double sd)
     {
         context.PredictedPosition[0] = at;
@@ -27,9 +36,7 @@ public sealed class OfferConsistencyStageTests
     public void TwoOffersFarApart_TheFilterSidingWithOne_TheOtherIsBroughtBackToTheLimit()
     {
         // A donor fill at the truth (10 mm per axis) and a skeleton fill 600 mm off (55 mm per axis), as C7 on the serve.
-        var context = Context();
-        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
-        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.055, SampleProvenance.Skeleton);
+        var context = FarPair();
         var before = context.OfferPosition[0];
         Predict(context, new Vec3(0.005, 0, 0), 0.01);
 
@@ -48,9 +55,7 @@ public sealed class OfferConsistencyStageTests
     [Fact]
     public void TwoOffersFarApart_TheFilterBetweenThem_NothingChanges()
     {
-        var context = Context();
-        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
-        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.055, SampleProvenance.Skeleton);
+        var context = FarPair();
         var before = context.OfferPosition[0];
         var beforeSd = context.OfferSd[0];
         Predict(context, new Vec3(0.3, 0, 0), 0.02);
@@ -133,9 +138,7 @@ public sealed class OfferConsistencyStageTests
     [Fact]
     public void WithoutAPrediction_TwoOffersAreLeftAlone()
     {
-        var context = Context();
-        context.OfferEstimate(0, Vec3.Zero, 0.010, SampleProvenance.RigidBody);
-        context.OfferEstimate(0, new Vec3(0.6, 0, 0), 0.055, SampleProvenance.Skeleton);
+        var context = FarPair();
         var before = context.OfferPosition[0];
         Predict(context, Vec3.Missing, double.NaN);
 
