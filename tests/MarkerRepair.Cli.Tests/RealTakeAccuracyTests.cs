@@ -78,19 +78,20 @@ public sealed class RealTakeAccuracyTests
         var root = doc.RootElement;
         var corrected = root.GetProperty("totals").GetProperty("corrected").GetInt32();
         Assert.True(corrected <= 13, $"{corrected} samples of the serve as recorded replaced");
-        var acquitted = root.GetProperty("events").EnumerateArray()
-            .Where(e => e.GetProperty("kind").GetString() == "jump-acquitted")
-            .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
-            .ToList();
+        var acquitted = ReportEvents(root, "jump-acquitted");
         Assert.Contains(("Derrick:RELB", 570), acquitted);
         Assert.Contains(("Derrick:RWRA", 745), acquitted);
-        var jumps = root.GetProperty("events").EnumerateArray()
-            .Where(e => e.GetProperty("kind").GetString() == "jump")
-            .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
-            .ToList();
+        var jumps = ReportEvents(root, "jump");
         Assert.DoesNotContain(("Derrick:RWRA", 200), jumps);
         Assert.DoesNotContain(("Derrick:RFRM", 199), jumps);
     }
+
+    /// <summary>The (marker, frame) of every event of <paramref name="kind"/> in a `repair --report` document.</summary>
+    private static List<(string? Marker, int Frame)> ReportEvents(JsonElement root, string kind) =>
+        root.GetProperty("events").EnumerateArray()
+            .Where(e => e.GetProperty("kind").GetString() == kind)
+            .Select(e => (e.GetProperty("marker").GetString(), e.GetProperty("frame").GetInt32()))
+            .ToList();
 
     [Fact]
     public void TennisServe_SpikeOnTheAcceleratingElbow_EndsWhereTheRigidPartnersPlaceTheMarkerBack()
