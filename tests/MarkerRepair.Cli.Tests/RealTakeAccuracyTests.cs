@@ -171,6 +171,24 @@ public sealed class RealTakeAccuracyTests
         Assert.True(rmse < 0.075, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
+    [Fact]
+    public void TennisServe_HandHiddenEarly_IsNotPlacedByAnArmTemplateItsOwnMarkersNoLongerFit()
+    {
+        // The racket hand (RFIN, RWRA, RWRB) hidden for half a second from frame 164, 3 s into the take. The online
+        // model then holds the whole arm as one group; its fit keeps two of the four measured arm markers (the others
+        // no longer fit the template in this pose) and placed the finger 540 mm off while stating 42 mm per axis:
+        // 509 mm RMSE over the gap. The markers it left out now count against the fill's certainty.
+        var (truth, result) = RepairTennisWithHidden(["RFIN", "RWRA", "RWRB"], 164, 189);
+        var finger = truth.IndexOf("Derrick:RFIN");
+        var se = 0.0;
+        for (var f = 164; f < 189; f++)
+        {
+            se += (result.Output.Get(f, finger) - truth.Get(f, finger)).LengthSquared;
+        }
+        var rmse = Math.Sqrt(se / 25);
+        Assert.True(rmse < 0.43, $"{rmse * 1000:F1} mm RMSE over the gap");
+    }
+
     /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)

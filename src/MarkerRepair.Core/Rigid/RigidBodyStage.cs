@@ -35,6 +35,8 @@ public sealed class RigidBodyStage : IFrameStage
     private readonly double[] _observedMs;
     private readonly int[] _observedCount;
     private readonly double[] _recentMs;
+    private readonly double[] _droppedSquares;
+    private readonly int[] _droppedCount;
 
     /// <summary>Creates the stage for a model and a session's marker layout.</summary>
     /// <param name="model">The body model (markers matched to the layout by label; others are ignored).</param>
@@ -73,6 +75,8 @@ public sealed class RigidBodyStage : IFrameStage
         _observedMs = new double[n];
         _observedCount = new int[n];
         _recentMs = new double[n];
+        _droppedSquares = new double[_segmentNames.Length];
+        _droppedCount = new int[_segmentNames.Length];
         Array.Fill(_lastDeviation, double.NaN);
         Array.Fill(_localOffset, Vec3.Missing);
         Array.Fill(_offsetFitRms, double.PositiveInfinity);
@@ -148,6 +152,20 @@ public sealed class RigidBodyStage : IFrameStage
         var markersUsed = _solver.MarkersUsed;
         var templatePredicted = _solver.Predicted;
         var misTracked = _solver.MisTracked;
+        var deviation = _solver.DeviationMetres;
+        Array.Clear(_droppedSquares);
+        Array.Clear(_droppedCount);
+        for (var i = 0; i < _measured.Length; i++)
+        {
+            // Measured markers the segment's fit left out as too far from their template: in this pose the template
+            // does not fit them, nor perhaps the markers it fills.
+            var s = segmentOf[i];
+            if (s >= 0 && quality[s] != SegmentFitQuality.None && misTracked[i] && _weights[i] > 0 && double.IsFinite(deviation[i]))
+            {
+                _droppedSquares[s] += deviation[i] * deviation[i];
+                _droppedCount[s]++;
+            }
+        }
         for (var i = 0; i < _measured.Length; i++)
         {
             var s = segmentOf[i];
@@ -230,6 +248,18 @@ public sealed class RigidBodyStage : IFrameStage
                     // markers and a joint centre off their line observe it: no drift then.)
                     sd += _options.SkeletonSdGrowthMetresPerSecond * Math.Min(_solver.FramesSinceFull[s], 100_000) / context.FrameRateHz;
                 }
+            }
+            // The other measured markers of the segment its fit left out (this one too, when it is a mis-track this
+            // stage has just rejected: its own deviation is not held against its fill): the fill is no surer than the
+            // template was where it could be checked, per axis their mean square deviation from it. On the tennis
+            // serve, early in the take, the online model held the whole racket arm as one group; with the hand hidden,
+            // its fit kept two of four measured arm markers and placed the hand 540 mm off while stating 42 mm per axis.
+            var self = misTracked[i] && _weights[i] > 0 && double.IsFinite(deviation[i]);
+            var dropped = _droppedCount[s] - (self ? 1 : 0);
+            if (dropped > 0)
+            {
+                var squares = _droppedSquares[s] - (self ? deviation[i] * deviation[i] : 0);
+                sd = Math.Sqrt((sd * sd) + (Math.Max(0, squares) / dropped / 3));
             }
             var estimate = templatePredicted[i];
             var rejected = context.Status[i] == MeasurementStatus.Rejected;
