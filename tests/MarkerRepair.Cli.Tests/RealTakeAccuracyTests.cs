@@ -161,13 +161,7 @@ public sealed class RealTakeAccuracyTests
         // fusion with them: 285 mm RMSE. The offers' consistency test, with the filter's extrapolation deciding between
         // two, takes the weight from the one that disagrees.
         var (truth, result) = RepairTennisWithHidden(["RBAK"], 106, 156);
-        var back = truth.IndexOf("Derrick:RBAK");
-        var se = 0.0;
-        for (var f = 106; f < 156; f++)
-        {
-            se += (result.Output.Get(f, back) - truth.Get(f, back)).LengthSquared;
-        }
-        var rmse = Math.Sqrt(se / 50);
+        var rmse = GapRmse(truth, result, truth.IndexOf("Derrick:RBAK"), 106, 156);
         Assert.True(rmse < 0.075, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
@@ -179,13 +173,7 @@ public sealed class RealTakeAccuracyTests
         // no longer fit the template in this pose) and placed the finger 540 mm off while stating 42 mm per axis:
         // 509 mm RMSE over the gap. The markers it left out now count against the fill's certainty.
         var (truth, result) = RepairTennisWithHidden(["RFIN", "RWRA", "RWRB"], 164, 189);
-        var finger = truth.IndexOf("Derrick:RFIN");
-        var se = 0.0;
-        for (var f = 164; f < 189; f++)
-        {
-            se += (result.Output.Get(f, finger) - truth.Get(f, finger)).LengthSquared;
-        }
-        var rmse = Math.Sqrt(se / 25);
+        var rmse = GapRmse(truth, result, truth.IndexOf("Derrick:RFIN"), 164, 189);
         Assert.True(rmse < 0.43, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
@@ -204,6 +192,18 @@ public sealed class RealTakeAccuracyTests
             }
         }
         return (truth, TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null)));
+    }
+
+    /// <summary>Marker <paramref name="marker"/>'s RMSE against the truth from frame <paramref name="from"/> to before
+    /// <paramref name="to"/>, metres.</summary>
+    private static double GapRmse(Take truth, RepairResult result, int marker, int from, int to)
+    {
+        var se = 0.0;
+        for (var f = from; f < to; f++)
+        {
+            se += (result.Output.Get(f, marker) - truth.Get(f, marker)).LengthSquared;
+        }
+        return Math.Sqrt(se / (to - from));
     }
 
     /// <summary>Marker <paramref name="marker"/>'s output equals the truth bit for bit from frame <paramref name="from"/>
