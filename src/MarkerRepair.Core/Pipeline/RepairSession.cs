@@ -509,7 +509,7 @@ public sealed class RepairSession
                 continue;
             }
             EndRun(i);
-            if (_swapGeometry is not null && (_measuredLast[i] || _rejectedLast[i]) && WouldBeJump(i, delta2, floor2))
+            if (_swapGeometry is not null && SeenLastFrame(i) && WouldBeJump(i, delta2, floor2))
             {
                 // Inside its gate but far from its prediction and its last output: a partner a flagged marker's
                 // swap may have taken (a wide gate after fast motion lets the stolen measurement in). Only a marker
@@ -930,7 +930,7 @@ public sealed class RepairSession
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
             _suspectValid[i] = false;
             ctx.ConfirmedMotion[i] = true;
-            _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
+            _fastRestart[i] = SeenLastFrame(i);
             Restart(i, RestartVelocity(i, z, t));
             return;
         }
@@ -967,7 +967,7 @@ public sealed class RepairSession
         ctx.AddEvent(decision == ReacquireDecision.AcceptStep ? RepairEventKind.StepAccepted : RepairEventKind.Reacquired, i, -1, _runs.RunLength(i));
         ctx.ConfirmedMotion[i] = true;
         _reinit[i] = true;
-        _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
+        _fastRestart[i] = SeenLastFrame(i);
         _reinitVelocity[i] = _runs.RunVelocity(i);
         _runs.Clear(i);
     }
@@ -1012,10 +1012,7 @@ public sealed class RepairSession
         {
             return verdict > 0;
         }
-        var gate = Options.InnovationGateChiSquare;
-        return _swapGeometry is not null
-            && _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
-            && measured <= gate && predicted > gate && measured * PlaceAcceptDistanceRatio2 < predicted;
+        return PlacementBacksMeasurement(i, Options.InnovationGateChiSquare);
     }
 
     /// <summary>Marker <paramref name="i"/>'s partners' distances back its prediction against its measurement
@@ -1036,12 +1033,16 @@ public sealed class RepairSession
         && measured > Options.InnovationGateChiSquare && measured > predicted;
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
-    /// at its measurement (within <see cref="PlaceAcceptChiSquare"/>), and its prediction far off (outside the gate, and
-    /// four times as far).</summary>
-    private bool PlacementBacksMeasurement(int i) =>
+    /// at its measurement (within <paramref name="measuredBound"/>, by default <see cref="PlaceAcceptChiSquare"/>), and its
+    /// prediction far off (outside the gate, and four times as far). False without a geometry.</summary>
+    private bool PlacementBacksMeasurement(int i, double measuredBound = PlaceAcceptChiSquare) =>
         _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
-        && measured <= PlaceAcceptChiSquare && predicted > Options.InnovationGateChiSquare
+        && measured <= measuredBound && predicted > Options.InnovationGateChiSquare
         && measured * PlaceAcceptDistanceRatio2 < predicted;
+
+    /// <summary>Marker <paramref name="i"/> was measured (accepted or rejected) in the previous frame: during
+    /// <see cref="Detect"/>, before <see cref="Commit"/> updates the flags.</summary>
+    private bool SeenLastFrame(int i) => _measuredLast[i] || _rejectedLast[i];
 
     /// <summary>The frame's time step as <see cref="Detect"/> got it, seconds.</summary>
     private double _detectDt;
@@ -1054,7 +1055,7 @@ public sealed class RepairSession
         ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
         _suspectValid[i] = false;
         ctx.ConfirmedMotion[i] = true;
-        _fastRestart[i] = _measuredLast[i] || _rejectedLast[i];
+        _fastRestart[i] = SeenLastFrame(i);
         Restart(i, _measuredLast[i] && ctx.TimeSeconds > _lastAcceptedTime[i] ? VelocitySinceAccepted(i) : ctx.PredictedVelocity[i]);
     }
 
@@ -1166,8 +1167,9 @@ public sealed class RepairSession
                     if (_reinit[i] && _fastRestart[i] && ctx.TrackedArray[i] && _predictionValid[i])
                     {
                         // Restarted because a marker seen in the previous frame was found to move fast (acquitted, a run
-                        // ended by its rigid placement, or a run accepted as motion): it keeps the accelerations it has shown. Reset to the initial 10 m/s^2, the tennis serve's
-                        // racket wrist, back at 10 m/s on an arc of 330 m/s^2, failed the jump test on its next frame.
+                        // ended by its rigid placement, or a run accepted as motion): it keeps the accelerations it has
+                        // shown. Reset to the initial 10 m/s^2, the tennis serve's racket wrist, back at 10 m/s on an arc
+                        // of 330 m/s^2, failed the jump test on its next frame.
                         _acceleration.ResetAtLeast(i);
                     }
                     else
