@@ -177,6 +177,19 @@ public sealed class RealTakeAccuracyTests
         Assert.True(rmse < 0.43, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
+    [Fact]
+    public void TennisServe_ShoulderBackFromANineFrameSpike_IsLetInByThePlacementAlthoughThePredictionStrayedLittle()
+    {
+        // LSHO (0.6 m/s) displaced by 53 mm from frame 891 to 899, a spike of the evaluation's spike scenario at seed 3.
+        // The filter coasts unfed while the spike is held off, and is 56 mm from the real marker when it comes back at
+        // 900: outside the floor, and on none of the run's tests, so the real measurement was replaced for two more
+        // frames (9.5 and 12.3 mm off). Its rigid partners place it at the measurement (chi-square 0.2) and the
+        // prediction at 20: inside the gate, but with the measurement off the spike's track that is enough.
+        var (truth, _, shoulder, result) = RepairTennisSpike("Derrick:LSHO", 891, 900, new Vec3(0.0498, -0.0163, 0.0075));
+        AssertPassesUnchanged(truth, result, shoulder, 900, 940);
+        Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == shoulder && e.FrameNumber == truth.FrameNumber(900));
+    }
+
     /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)

@@ -918,14 +918,19 @@ public sealed class RepairSession
             _runDeviation[i] = deviation;
             return;
         }
-        if (PlacementBacksMeasurement(i))
+        // The measurement left the run's own track by more than the floor (the spike's offset is gone from it).
+        var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
+        if (PlacementBacksMeasurement(i) || (departs && PlacementBacksMeasurement(i, PlaceAcceptChiSquare, PlaceAcceptChiSquare)))
         {
             // The markers that moved rigidly with it since its last trusted frame place it at the measurement, and the
             // prediction far off: the spike is over. The prediction coasted while the marker was held off, and a limb
             // that accelerated meanwhile has left it, further than the spike was (on the tennis serve RELB, back from
             // a 72 mm spike at 3.5 m/s, was 140 to 700 mm from it and rejected for 7 frames); the distances to the
-            // partners alone could not tell. The filter restarts with the velocity from the last output, which the
-            // stages kept with the limb, not the coasting one.
+            // partners alone could not tell. When the measurement has also left the run's track, the prediction need only
+            // be outside the placement's 99% region, not the gate: the filter coasted unfed through the spike, and a slow
+            // shoulder marker's prediction, 56 mm off after a 9-frame spike, stood only 4.5 sd from the placement, so the
+            // real marker was rejected for two more frames. The filter restarts with the velocity from the last output,
+            // which the stages kept with the limb, not the coasting one.
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
             _suspectValid[i] = false;
@@ -935,7 +940,6 @@ public sealed class RepairSession
             return;
         }
         // Two ways a run can end here, both judged by the partners (asked once, only when one of them applies).
-        var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
         var backNear = deviation < SpikeEndRatio * _runDeviation[i];
         var verdict = departs || backNear ? ctx.GeometryVerdict(i, ctx.PredictedPosition[i]) : 0;
         if (departs && verdict > 0)
@@ -1034,10 +1038,11 @@ public sealed class RepairSession
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
     /// at its measurement (within <paramref name="measuredBound"/>, by default <see cref="PlaceAcceptChiSquare"/>), and its
-    /// prediction far off (outside the gate, and four times as far). False without a geometry.</summary>
-    private bool PlacementBacksMeasurement(int i, double measuredBound = PlaceAcceptChiSquare) =>
+    /// prediction far off (outside <paramref name="predictedBound"/>, by default the gate, and four times as far). False
+    /// without a geometry.</summary>
+    private bool PlacementBacksMeasurement(int i, double measuredBound = PlaceAcceptChiSquare, double predictedBound = double.NaN) =>
         _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
-        && measured <= measuredBound && predicted > Options.InnovationGateChiSquare
+        && measured <= measuredBound && predicted > (double.IsNaN(predictedBound) ? Options.InnovationGateChiSquare : predictedBound)
         && measured * PlaceAcceptDistanceRatio2 < predicted;
 
     /// <summary>Marker <paramref name="i"/> was measured (accepted or rejected) in the previous frame: during
