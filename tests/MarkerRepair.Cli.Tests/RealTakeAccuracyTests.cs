@@ -190,6 +190,17 @@ public sealed class RealTakeAccuracyTests
         Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == shoulder && e.FrameNumber == truth.FrameNumber(900));
     }
 
+    [Fact]
+    public void TennisServe_UpperArmBesideItsHiddenNeighbours_IsNotRejectedByAPartialFitThatStrays()
+    {
+        // 12 markers hidden from frame 134 to 158 (the multi-marker scenario at seed 2), among them RELB, RFRM and RSHO.
+        // The fit of RUPA's segment to the markers left moved its template away from RUPA, which the filter followed at
+        // 0.9 m/s: the stage called it a mis-track and replaced it for 9 frames, 3 to 89 mm off. A partial fit now judges
+        // a measurement only when its template sides with the filter's prediction.
+        var (truth, result) = RepairTennisWithHidden(["C7", "LANK", "LASI", "LHEE", "LWRA", "RANK", "RASI", "RBHD", "RELB", "RFRM", "RSHO", "T10"], 134, 159);
+        AssertPassesUnchanged(truth, result, truth.IndexOf("Derrick:RUPA"), 134, 180);
+    }
+
     /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)

@@ -178,11 +178,13 @@ public sealed class RigidBodyStage : IFrameStage
             if (misTracked[i] && _options.RejectMisTracks && _solver.SpreadOfMarker(i) <= _options.MaxRejectionSpreadMetres
                 && _solver.RmsResidualMetres[s] <= _options.MaxRejectionSpreadMetres && IsSudden(i)
                 && markersUsed[s] >= Math.Min(MinOthersForRejection, _segmentSize[s] - 1)
-                && GeometryAllowsRejection(i, markersUsed[s], templatePredicted[i], context))
+                && GeometryAllowsRejection(i, markersUsed[s], templatePredicted[i], context)
+                && (markersUsed[s] >= _segmentSize[s] - 1 || TemplateBacksPrediction(i, templatePredicted[i], raw[i], context)))
             {
                 // (Not when the distances to the marker's steadiest partners, of any segment, back the measurement
                 // against the template: in the serve's fastest phase, with other markers of the segment hidden, the
-                // fit of the few left misplaces the template, not the marker.)
+                // fit of the few left misplaces the template, not the marker. Nor, from such a partial fit, when the
+                // template is further from the filter's prediction than the measurement: the filter follows the marker.)
                 if (_stageRejectRun[i] >= context.Options.AcceptStepAfterFrames && IsAccepted(context.Status[i]))
                 {
                     // The detect stage has found every one of these measurements on the marker's own track for as
@@ -391,6 +393,18 @@ public sealed class RigidBodyStage : IFrameStage
     {
         var verdict = context.GeometryVerdict(i, templatePosition);
         return verdict <= 0 && (kept > MinOthersForRejection || context.Geometry is null || verdict < 0);
+    }
+
+    /// <summary>The template's position of marker <paramref name="i"/> lies nearer the filter's prediction than the
+    /// measurement does (or there is no prediction to ask). A fit to part of a segment (some of its other markers hidden
+    /// or left out) may judge a measurement only then: on the tennis serve, with 12 markers hidden from frame 134 (among
+    /// them the racket arm's elbow, forearm and shoulder), the early online model's fit to the markers left placed RUPA's
+    /// template ever further from the upper-arm marker the filter was following at 0.9 m/s, and RUPA was replaced for 9
+    /// frames, up to 89 mm off.</summary>
+    private static bool TemplateBacksPrediction(int i, Vec3 template, Vec3 measured, RepairContext context)
+    {
+        var p = context.PredictedPosition[i];
+        return !p.IsValid || !template.IsValid || (template - p).LengthSquared < (measured - p).LengthSquared;
     }
 
     internal static bool IsAccepted(MeasurementStatus s) =>
