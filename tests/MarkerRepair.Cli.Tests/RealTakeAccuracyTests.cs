@@ -201,6 +201,25 @@ public sealed class RealTakeAccuracyTests
         AssertPassesUnchanged(truth, result, truth.IndexOf("Derrick:RUPA"), 134, 180);
     }
 
+    [Fact]
+    public void BasketballSprint_MarkerWithOneLooseDonor_IsFilledAsItsSteadiestDonorsAllow()
+    {
+        // SWL:Marker1 hidden for half a second from frame 2010 (a trial of the evaluation's single-marker scenario). Its
+        // fill's stated uncertainty was the plain mean of its donors' distance variances, which the loosest donor
+        // dominated, so the fusion weighed it as if it were that donor: 36.0 mm RMSE over the gap. The harmonic mean
+        // follows the donors the fit leans on.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_basket_sprint.c3d"));
+        var take = truth.Clone();
+        var marker = take.IndexOf("SWL:Marker1");
+        for (var f = 2010; f < 2070; f++)
+        {
+            take.Set(f, marker, Vec3.Missing);
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var rmse = GapRmse(truth, result, marker, 2010, 2070);
+        Assert.True(rmse < 0.02, $"{rmse * 1000:F1} mm RMSE over the gap");
+    }
+
     /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
     private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)

@@ -567,17 +567,25 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     private double FillVariance(int i, ReadOnlySpan<int> donors, double ratio, double measurementVariance) =>
         measurementVariance + (ratio * ratio * (DonorVariance(i, donors) + measurementVariance));
 
-    /// <summary>The donors' spread: the mean variance of their distances to marker <paramref name="i"/>, metres squared.</summary>
+    /// <summary>The donors' spread: the harmonic mean of the variances of their distances to marker <paramref name="i"/>,
+    /// metres squared. The fit weighs each donor by the inverse of that variance, so it leans on the steadiest; the
+    /// plain mean, which the least steady donor dominated, said a fill was as uncertain as its worst donor. Measured
+    /// with `evaluate --mode realtime` (geometric mean of RMSE over every gap cell, against the plain mean): synthetic
+    /// take 0.930 over seeds 1 to 7, tennis serve 0.977/0.975/1.007 (seeds 1 to 3), wheelchair sprint 0.872 (single
+    /// gaps of 0.5 s 46.7 to 20.9 mm), Eb015pr 1.018, offline 0.970; the shadows calibrate its ratio as before.</summary>
     private double DonorVariance(int i, ReadOnlySpan<int> donors)
     {
-        var sum = 0.0;
+        var inverse = 0.0;
         foreach (var j in donors)
         {
             var sd = _pairs.Sd(i, j);
-            sum += sd * sd;
+            inverse += 1.0 / Math.Max(sd * sd, MinDonorVariance);
         }
-        return sum / donors.Length;
+        return donors.Length / inverse;
     }
+
+    /// <summary>Floor of a donor's distance variance in <see cref="DonorVariance"/>, metres squared (1 um squared).</summary>
+    private const double MinDonorVariance = 1e-12;
 
     private void Fill(int i, ReadOnlySpan<Vec3> raw, RepairContext context, double measurementVariance)
     {

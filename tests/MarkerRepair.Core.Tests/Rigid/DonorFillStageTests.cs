@@ -332,7 +332,7 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
             var error = (context.OfferPosition[2] - scene.Truth[f][2]).Length;
             Assert.True(error < 1e-9, string.Create(CultureInfo.InvariantCulture, $"frame {f}: noise-free fill off by {error:E2} m"));
             var ranking = donors.Ranking(2);
-            double sum = 0;
+            double inverse = 0;
             var used = 0;
             for (var q = 0; q < ranking.Length && used < options.Donors; q++)
             {
@@ -342,7 +342,7 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
                 }
                 Assert.True(ranking[q] < Scene.ClusterSize, string.Create(CultureInfo.InvariantCulture, $"frame {f}: donor {ranking[q]} is not in the cluster"));
                 var sd = donors.Pairs.Sd(2, ranking[q]);
-                sum += sd * sd;
+                inverse += 1.0 / Math.Max(sd * sd, 1e-12);
                 used++;
             }
             Assert.Equal(options.Donors, used);
@@ -350,7 +350,8 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
             var ratio = donors.ErrorRatio(2, age);
             // No shadow measured: the defaults, as a new stage has them.
             Assert.Equal(fresh.ErrorRatio(2, age), ratio);
-            var expected = Math.Sqrt(measurementVariance + (ratio * ratio * ((sum / used) + measurementVariance)));
+            // The donors' spread is the harmonic mean of their distance variances: the fit leans on the steadiest.
+            var expected = Math.Sqrt(measurementVariance + (ratio * ratio * ((used / inverse) + measurementVariance)));
             Assert.True(Math.Abs(context.OfferSd[2] - expected) < 1e-6 * expected, string.Create(CultureInfo.InvariantCulture, $"frame {f}: sd {context.OfferSd[2]} against {expected}"));
         }
         for (var b = 0; b < DonorFillStage.Buckets; b++)
