@@ -202,6 +202,32 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
+    public void SyntheticWalk_HandHiddenUnderASegmentTheEarlyModelGotWrong_IsNotPlacedThroughIt()
+    {
+        // The right hand's three markers hidden for a second from frame 470 (the evaluation's segment scenario at seed
+        // 6). Until frame 591 the online model holds the head with the right upper arm; that segment's fit fails while
+        // the hand is hidden, and the skeleton placed the hand through it, swinging with the gait: up to 700 mm off while
+        // stating 50 mm, 242 mm RMSE. A segment hung only from placed segments is offered no more.
+        var truth = TakeFiles.Read(Path.Combine(SharedData.RepoRoot(), "samples", "takes", "walk-120hz.truth.c3d"));
+        var take = truth.Clone();
+        string[] hand = ["Skeleton:RWristOut", "Skeleton:RWristIn", "Skeleton:RHandOut"];
+        foreach (var name in hand)
+        {
+            var m = take.IndexOf(name);
+            for (var f = 470; f < 590; f++)
+            {
+                take.Set(f, m, Vec3.Missing);
+            }
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        foreach (var name in hand)
+        {
+            var rmse = GapRmse(truth, result, truth.IndexOf(name), 470, 590);
+            Assert.True(rmse < 0.1, $"{name}: {rmse * 1000:F1} mm RMSE over the gap");
+        }
+    }
+
+    [Fact]
     public void BasketballSprint_MarkerWithOneLooseDonor_IsFilledAsItsSteadiestDonorsAllow()
     {
         // SWL:Marker1 hidden for half a second from frame 2010 (a trial of the evaluation's single-marker scenario). Its

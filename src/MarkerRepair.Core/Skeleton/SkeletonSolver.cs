@@ -129,6 +129,20 @@ internal sealed class SkeletonSolver
     /// <see cref="Placed"/>, Missing otherwise.</summary>
     public ReadOnlySpan<RigidTransform> Poses => _pose;
 
+    /// <summary>Segment <paramref name="s"/> shares a joint with a segment tracked this frame.</summary>
+    public bool HasTrackedNeighbour(int s)
+    {
+        for (var i = 0; i < _incidentCount[s]; i++)
+        {
+            var j = _incident[_incidentStart[s] + i];
+            if (_tracked[OtherSegment(j, s)])
+            {
+                return true;
+            }
+        }
+        return false;
+    }
+
     /// <summary>Per segment: placed by the skeleton this frame (it was hidden).</summary>
     public ReadOnlySpan<bool> Placed => _placed;
 

@@ -94,6 +94,15 @@ public sealed class SkeletonStage : IFrameStage
             {
                 continue;
             }
+            if (!_solver.HasTrackedNeighbour(s))
+            {
+                // Hung only from segments placed themselves: the trials below, made with every neighbour tracked, say
+                // nothing of it. No offer (on the synthetic take at seed 6 the early online model held the head with the
+                // right upper arm; that segment's fit failed while the hand below it was hidden, and the hand, placed
+                // through it, was 700 mm off while stating 50 mm; the evaluation's 1 s segment gaps at that seed went
+                // from 51.5 to 35.9 mm RMSE).
+                continue;
+            }
             var spread = rigid.SpreadOfMarker(i);
             var drift = _baseSd + _growth * hidden[s] / rate;
             var sd = Math.Sqrt(spread * spread / 3 + drift * drift);
