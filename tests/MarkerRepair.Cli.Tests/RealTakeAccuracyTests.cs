@@ -328,6 +328,31 @@ public sealed class RealTakeAccuracyTests
     }
 
     [Fact]
+    public void TennisServe_WristPairSwappedThroughImpact_StaysUndoneWhileTheHeldOffPredictionsCoastApart()
+    {
+        // RWRA and RWRB (100 mm apart either side of the forearm) exchanged from frame 721 to 781, through the racket's
+        // impact at 10 to 13 m/s (a trial of the swap scenario at seed 4). At 744 the take's own RWRA glitch held both
+        // off; their predictions coasted apart, so the two measurements, 100 mm apart as always, looked merged against
+        // them, both were held off again until one was lost at 750, and the swap ended there: the exchanged labels
+        // passed for 31 frames, 74 mm RMSE over the swap. A merge is now judged against the pair's own mean distance.
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var a = take.IndexOf("Derrick:RWRA");
+        var b = take.IndexOf("Derrick:RWRB");
+        for (var f = 721; f < 782; f++)
+        {
+            take.Set(f, a, truth.Get(f, b));
+            take.Set(f, b, truth.Get(f, a));
+        }
+        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        foreach (var m in new[] { a, b })
+        {
+            var rmse = GapRmse(truth, result, m, 721, 782);
+            Assert.True(rmse < 0.01, $"{take.MarkerNames[m]}: {rmse * 1000:F1} mm RMSE over the swap");
+        }
+    }
+
+    [Fact]
     public void TennisServe_Seed3_UndoesTheWristPairsSwaps_WhichOnlyTheirSideTells()
     {
         // With seed 3 two swaps exchange RWRA and RWRB, the wrist markers either side of the forearm: mirror images, so

@@ -45,4 +45,8 @@ internal interface ISwapGeometry
     /// </summary>
     bool Place(int i, Vec3 measured, Vec3 alternative, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
         ReadOnlySpan<bool> doubtful, double measurementVariance, out double measuredD2, out double alternativeD2);
+
+    /// <summary>The mean distance between markers <paramref name="i"/> and <paramref name="j"/> over the recent frames both
+    /// were measured, metres; NaN when not known yet.</summary>
+    double MeanDistance(int i, int j);
 }

@@ -816,10 +816,21 @@ public sealed class RepairSession
     }
 
     /// <summary>Two measurements on one spot, while the predictions are apart: a merge or a ghost. In a swap that goes on
-    /// through fast motion the predictions stray too far for the test of a swap's start (<see cref="Distinct"/>).</summary>
+    /// through fast motion the predictions stray too far for the test of a swap's start (<see cref="Distinct"/>). "Apart"
+    /// is the nearer of the predictions' separation and the pair's own mean distance (with the geometry): two markers
+    /// held off together coast apart, and at 10 m/s the serve's wrist pair, 100 mm apart and exchanged, were taken for a
+    /// merge within three frames, held off until one was lost, and the swap ended 31 frames early.</summary>
     private bool Merged(int i, int j)
     {
         var (measured, predicted) = Separations(i, j);
+        if (_swapGeometry is not null)
+        {
+            var mean = _swapGeometry.MeanDistance(i, j);
+            if (double.IsFinite(mean))
+            {
+                predicted = Math.Min(predicted, mean);
+            }
+        }
         return measured < 0.25 * predicted;
     }
 

@@ -383,6 +383,9 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
     }
 
     /// <inheritdoc />
+    double ISwapGeometry.MeanDistance(int i, int j) => _pairs.Mean(i, j);
+
+    /// <inheritdoc />
     bool ISwapGeometry.Place(int i, Vec3 measured, Vec3 alternative, ReadOnlySpan<Vec3> raw, ReadOnlySpan<MeasurementStatus> status,
         ReadOnlySpan<bool> doubtful, double measurementVariance, out double measuredD2, out double alternativeD2)
     {
