@@ -184,8 +184,13 @@ public sealed class RealTakeAccuracyTests
         // The filter coasts unfed while the spike is held off, and is 56 mm from the real marker when it comes back at
         // 900: outside the floor, and on none of the run's tests, so the real measurement was replaced for two more
         // frames (9.5 and 12.3 mm off). Its rigid partners place it at the measurement (chi-square 0.2) and the
-        // prediction at 20: inside the gate, but with the measurement off the spike's track that is enough.
+        // prediction at 16.5: inside the gate, but with the measurement off the spike's track that is enough.
         var (truth, _, shoulder, result) = RepairTennisSpike("Derrick:LSHO", 891, 900, new Vec3(0.0498, -0.0163, 0.0075));
+        for (var f = 891; f < 900; f++)
+        {
+            // The spike itself stays replaced.
+            Assert.Equal(SampleProvenance.Corrected, result.Output.Provenance![(f * truth.MarkerCount) + shoulder]);
+        }
         AssertPassesUnchanged(truth, result, shoulder, 900, 940);
         Assert.Contains(result.Events, e => e.Kind == RepairEventKind.JumpAcquitted && e.Marker == shoulder && e.FrameNumber == truth.FrameNumber(900));
     }

@@ -931,7 +931,7 @@ public sealed class RepairSession
         }
         // The measurement left the run's own track by more than the floor (the spike's offset is gone from it).
         var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
-        if (PlacementBacksMeasurement(i) || (departs && PlacementBacksMeasurement(i, PlaceAcceptChiSquare, PlaceAcceptChiSquare)))
+        if (PlacementBacksMeasurement(i, PlaceAcceptChiSquare, departs ? PlaceAcceptChiSquare : double.NaN))
         {
             // The markers that moved rigidly with it since its last trusted frame place it at the measurement, and the
             // prediction far off: the spike is over. The prediction coasted while the marker was held off, and a limb
@@ -939,8 +939,8 @@ public sealed class RepairSession
             // a 72 mm spike at 3.5 m/s, was 140 to 700 mm from it and rejected for 7 frames); the distances to the
             // partners alone could not tell. When the measurement has also left the run's track, the prediction need only
             // be outside the placement's 99% region, not the gate: the filter coasted unfed through the spike, and a slow
-            // shoulder marker's prediction, 56 mm off after a 9-frame spike, stood only 4.5 sd from the placement, so the
-            // real marker was rejected for two more frames. The filter restarts with the velocity from the last output,
+            // shoulder marker's prediction, 56 mm off after a 9-frame spike, stood only 4.1 to 4.5 sd from the placement
+            // (chi-square 16.5 to 20), so the real marker was rejected for two more frames. The filter restarts with the velocity from the last output,
             // which the stages kept with the limb, not the coasting one.
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);

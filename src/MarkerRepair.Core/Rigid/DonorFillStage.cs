@@ -571,8 +571,9 @@ public sealed class DonorFillStage : IFrameStage, ISwapGeometry
         measurementVariance + (ratio * ratio * (DonorVariance(i, donors) + measurementVariance));
 
     /// <summary>The donors' spread: the harmonic mean of the variances of their distances to marker <paramref name="i"/>,
-    /// metres squared. The fit weighs each donor by the inverse of that variance, so it leans on the steadiest; the
-    /// plain mean, which the least steady donor dominated, said a fill was as uncertain as its worst donor. Measured
+    /// metres squared. The fit weighs each donor by the inverse of that variance plus the measurement's, so it leans on
+    /// the steadiest; the plain mean, which the least steady donor dominated, said a fill was as uncertain as its worst
+    /// donor. (The shadows that calibrate the ratio fit their donors unweighted, but state this same spread.) Measured
     /// with `evaluate --mode realtime` (geometric mean of RMSE over every gap cell, against the plain mean): synthetic
     /// take 0.930 over seeds 1 to 7, tennis serve 0.977/0.975/1.007 (seeds 1 to 3), wheelchair sprint 0.872 (single
     /// gaps of 0.5 s 46.7 to 20.9 mm), Eb015pr 1.018, offline 0.970; the shadows calibrate its ratio as before.</summary>

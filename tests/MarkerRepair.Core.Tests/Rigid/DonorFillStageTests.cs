@@ -32,7 +32,7 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
             new(0.03, 0.04, -0.08), new(-0.05, -0.03, -0.05), new(0.0, 0.09, 0.06),
         ];
 
-        public Scene(int frames, double noiseSdMetres, int seed, double motionScale = 1.0)
+        public Scene(int frames, double noiseSdMetres, int seed, double motionScale = 1.0, double[]? noisePerMarker = null)
         {
             var rng = new Random(seed);
             Truth = new Vec3[frames][];
@@ -69,7 +69,7 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
                 var measured = new Vec3[Markers];
                 for (var m = 0; m < Markers; m++)
                 {
-                    measured[m] = truth[m] + RandomGeometry.Gaussian(rng, noiseSdMetres);
+                    measured[m] = truth[m] + RandomGeometry.Gaussian(rng, noisePerMarker?[m] ?? noiseSdMetres);
                 }
                 Measured[f] = measured;
             }
@@ -358,6 +358,63 @@ public sealed class DonorFillStageTests(ITestOutputHelper output)
         {
             Assert.Equal(0, donors.CalibrationSamples(b));
         }
+    }
+
+    [Fact]
+    public void Fill_Sd_FollowsTheSteadiestDonors_TheHarmonicMeanOfTheirVariances()
+    {
+        // The cluster's markers measured with different noise (0.2 to 4 mm): marker 2's four donors have distance
+        // spreads of about 0.3 to 2 mm. The fill's stated spread is the harmonic mean of their variances, which the
+        // steadiest rule (the fit leans on them), not the plain mean, which the loosest rules.
+        double[] noise = [0.0002, 0.0005, 0.0002, 0.001, 0.002, 0.004, 0.001, 0.001, 0.001, 0.001];
+        var scene = new Scene(500, 0.0, 5, noisePerMarker: noise);
+        var options = DonorFillOptions.Default with { ShadowRateHz = 1e-6 };
+        var donors = new DonorFillStage(Scene.Markers, Rate, options);
+        var context = new RepairContext(Scene.Names(), RepairOptions.Default, Rate, 64);
+        var frame = new MarkerFrame(Scene.Markers, 0);
+        const int hideFrom = 300;
+        var measurementVariance = context.MeasurementSdMetres * context.MeasurementSdMetres;
+        var checkedFrames = 0;
+        for (var f = 0; f < scene.Frames; f++)
+        {
+            context.ClearOffers();
+            context.FrameNumber = f;
+            for (var m = 0; m < Scene.Markers; m++)
+            {
+                var hidden = m == 2 && f >= hideFrom;
+                context.Raw[m] = hidden ? Vec3.Missing : scene.Measured[f][m];
+                context.StatusArray[m] = hidden ? MeasurementStatus.Missing : MeasurementStatus.Accepted;
+            }
+            donors.Process(frame, context);
+            if (f < hideFrom)
+            {
+                continue;
+            }
+            Assert.False(float.IsNaN(context.OfferSd[2]), string.Create(CultureInfo.InvariantCulture, $"frame {f}: no offer"));
+            var ranking = donors.Ranking(2);
+            double inverse = 0, sum = 0;
+            var used = 0;
+            for (var q = 0; q < ranking.Length && used < options.Donors; q++)
+            {
+                if (!donors.Trusted[ranking[q]])
+                {
+                    continue;
+                }
+                var sd = donors.Pairs.Sd(2, ranking[q]);
+                inverse += 1.0 / (sd * sd);
+                sum += sd * sd;
+                used++;
+            }
+            var ratio = donors.ErrorRatio(2, f - (hideFrom - 1));
+            var harmonic = Math.Sqrt(measurementVariance + (ratio * ratio * ((used / inverse) + measurementVariance)));
+            var plain = Math.Sqrt(measurementVariance + (ratio * ratio * ((sum / used) + measurementVariance)));
+            Assert.True(Math.Abs(context.OfferSd[2] - harmonic) < 1e-6 * harmonic,
+                string.Create(CultureInfo.InvariantCulture, $"frame {f}: sd {context.OfferSd[2] * 1000:F4} mm against the harmonic mean's {harmonic * 1000:F4}"));
+            // The scene tells the two apart: the plain mean would state a clearly larger spread.
+            Assert.True(plain > 1.2 * harmonic, string.Create(CultureInfo.InvariantCulture, $"frame {f}: plain {plain * 1000:F4} mm, harmonic {harmonic * 1000:F4}"));
+            checkedFrames++;
+        }
+        Assert.Equal(scene.Frames - hideFrom, checkedFrames);
     }
 
     [Fact]
