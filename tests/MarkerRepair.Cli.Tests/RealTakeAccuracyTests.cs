@@ -213,18 +213,8 @@ public sealed class RealTakeAccuracyTests
         // 6). Until frame 591 the online model holds the head with the right upper arm; that segment's fit fails while
         // the hand is hidden, and the skeleton placed the hand through it, swinging with the gait: up to 700 mm off while
         // stating 50 mm, 242 mm RMSE. A segment hung only from placed segments is offered no more.
-        var truth = TakeFiles.Read(Path.Combine(SharedData.RepoRoot(), "samples", "takes", "walk-120hz.truth.c3d"));
-        var take = truth.Clone();
         string[] hand = ["Skeleton:RWristOut", "Skeleton:RWristIn", "Skeleton:RHandOut"];
-        foreach (var name in hand)
-        {
-            var m = take.IndexOf(name);
-            for (var f = 470; f < 590; f++)
-            {
-                take.Set(f, m, Vec3.Missing);
-            }
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, result) = RepairWithHidden(Path.Combine(SharedData.RepoRoot(), "samples", "takes", "walk-120hz.truth.c3d"), hand, 470, 590);
         foreach (var name in hand)
         {
             var rmse = GapRmse(truth, result, truth.IndexOf(name), 470, 590);
@@ -239,27 +229,25 @@ public sealed class RealTakeAccuracyTests
         // fill's stated uncertainty was the plain mean of its donors' distance variances, which the loosest donor
         // dominated, so the fusion weighed it as if it were that donor: 36.0 mm RMSE over the gap. The harmonic mean
         // follows the donors the fit leans on.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_basket_sprint.c3d"));
-        var take = truth.Clone();
-        var marker = take.IndexOf("SWL:Marker1");
-        for (var f = 2010; f < 2070; f++)
-        {
-            take.Set(f, marker, Vec3.Missing);
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
-        var rmse = GapRmse(truth, result, marker, 2010, 2070);
+        var (truth, result) = RepairWithHidden(SharedData.File("takes/kineticstoolkit/kinematics_basket_sprint.c3d"), ["SWL:Marker1"], 2010, 2070);
+        var rmse = GapRmse(truth, result, truth.IndexOf("SWL:Marker1"), 2010, 2070);
         Assert.True(rmse < 0.02, $"{rmse * 1000:F1} mm RMSE over the gap");
     }
 
     /// <summary>The tennis serve with the markers <paramref name="names"/> (without the subject's prefix) hidden from frame
     /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
-    private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to)
+    private static (Take Truth, RepairResult Result) RepairTennisWithHidden(string[] names, int from, int to) =>
+        RepairWithHidden(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"), [.. names.Select(n => "Derrick:" + n)], from, to);
+
+    /// <summary>The take at <paramref name="path"/> with the markers <paramref name="names"/> hidden from frame
+    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
+    private static (Take Truth, RepairResult Result) RepairWithHidden(string path, string[] names, int from, int to)
     {
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var truth = TakeFiles.Read(path);
         var take = truth.Clone();
         foreach (var name in names)
         {
-            var m = take.IndexOf("Derrick:" + name);
+            var m = take.IndexOf(name);
             for (var f = from; f < to; f++)
             {
                 take.Set(f, m, Vec3.Missing);
@@ -305,6 +293,22 @@ public sealed class RealTakeAccuracyTests
         return (truth, take, index, TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null)));
     }
 
+    /// <summary>The tennis serve with markers <paramref name="first"/> and <paramref name="second"/> exchanged from frame
+    /// <paramref name="from"/> to before <paramref name="to"/>, repaired in realtime with the model learned online.</summary>
+    private static (Take Truth, Take Take, int First, int Second, RepairResult Result) RepairTennisWithSwap(string first, string second, int from, int to)
+    {
+        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
+        var take = truth.Clone();
+        var a = take.IndexOf(first);
+        var b = take.IndexOf(second);
+        for (var f = from; f < to; f++)
+        {
+            take.Set(f, a, truth.Get(f, b));
+            take.Set(f, b, truth.Get(f, a));
+        }
+        return (truth, take, a, b, TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null)));
+    }
+
     [Fact]
     public void TennisServe_SwapThatEndedEarlyAtImpact_LabelsAreRightAgainWhenTheMarkersComeBack()
     {
@@ -312,16 +316,7 @@ public sealed class RealTakeAccuracyTests
         // markers glitch) the swap is taken to have ended, and the exchanged labels pass for 71 frames: the donors'
         // 2 s of distances learn them. When the real labels come back at 815, that was taken for a new swap and kept to
         // the end of the take; the distances of the last 20 s back the real labels and veto it.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var finger = take.IndexOf("Derrick:RFIN");
-        var wrist = take.IndexOf("Derrick:RWRA");
-        for (var f = 738; f < 815; f++)
-        {
-            take.Set(f, finger, truth.Get(f, wrist));
-            take.Set(f, wrist, truth.Get(f, finger));
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, take, finger, wrist, result) = RepairTennisWithSwap("Derrick:RFIN", "Derrick:RWRA", 738, 815);
         foreach (var m in new[] { finger, wrist })
         {
             for (var f = 815; f < take.FrameCount; f++)
@@ -340,16 +335,7 @@ public sealed class RealTakeAccuracyTests
         // off; their predictions coasted apart, so the two measurements, 100 mm apart as always, looked merged against
         // them, both were held off again until one was lost at 750, and the swap ended there: the exchanged labels
         // passed for 31 frames, 74 mm RMSE over the swap. A merge is now judged against the pair's own mean distance.
-        var truth = TakeFiles.Read(SharedData.File("takes/kineticstoolkit/kinematics_tennis_serve.c3d"));
-        var take = truth.Clone();
-        var a = take.IndexOf("Derrick:RWRA");
-        var b = take.IndexOf("Derrick:RWRB");
-        for (var f = 721; f < 782; f++)
-        {
-            take.Set(f, a, truth.Get(f, b));
-            take.Set(f, b, truth.Get(f, a));
-        }
-        var result = TakeRepairer.Repair(take, new RepairOptions(), null, RepairStages.ForTake(RepairMode.Realtime, null));
+        var (truth, take, a, b, result) = RepairTennisWithSwap("Derrick:RWRA", "Derrick:RWRB", 721, 782);
         foreach (var m in new[] { a, b })
         {
             var rmse = GapRmse(truth, result, m, 721, 782);
