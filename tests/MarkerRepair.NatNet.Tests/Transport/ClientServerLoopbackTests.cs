@@ -207,8 +207,10 @@ public sealed class ClientServerLoopbackTests
         Assert.True(noticed < TimeSpan.FromSeconds(2), $"noticed after {noticed.TotalMilliseconds:0} ms");
         Thread.Sleep(500);
 
-        using var second = Loopback.Server(commandPort: commandPort, dataPort: dataPort);
-        second.SetModelDefinitions(TestFrames.Definitions("Second"));
+        // The definitions are set before the server listens: the reconnecting client asks for them at once, and a server
+        // that answered before they were set sent empty ones (a race that failed this test on CI).
+        using var second = Loopback.Server(commandPort: commandPort, dataPort: dataPort,
+            beforeStart: s => s.SetModelDefinitions(TestFrames.Definitions("Second")));
         pump.Retarget(second);
         var before = Volatile.Read(ref frames);
         var resumed = Wait.For(() => Volatile.Read(ref frames) > before + 5, TimeSpan.FromSeconds(2.5), "frames from the restarted server");

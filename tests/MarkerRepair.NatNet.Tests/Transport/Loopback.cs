@@ -11,7 +11,8 @@ namespace MarkerRepair.NatNet.Tests.Transport;
 internal static class Loopback
 {
     public static NatNetServer Server(NatNetStreamingMode mode = NatNetStreamingMode.Unicast, TimeSpan? clientTimeout = null,
-        int commandPort = 0, int dataPort = 0, NatNetRequestHandler? handler = null, NatNetLogHandler? log = null, NatNetVersion? version = null)
+        int commandPort = 0, int dataPort = 0, NatNetRequestHandler? handler = null, NatNetLogHandler? log = null, NatNetVersion? version = null,
+        Action<NatNetServer>? beforeStart = null)
     {
         var server = new NatNetServer(new NatNetServerOptions
         {
@@ -24,6 +25,7 @@ internal static class Loopback
             Log = log,
             NatNetVersion = version,
         });
+        beforeStart?.Invoke(server);
         server.Start();
         return server;
     }
