@@ -187,6 +187,23 @@ public sealed class ClientServerLoopbackTests
     }
 
     [Fact]
+    public void DefinitionsSetAfterAClientConnected_ReachIt()
+    {
+        // A relay's server listens before its upstream has sent any definitions: a client that connects then is answered
+        // with empty ones. Setting the definitions flags "tracked models changed" in the next frames, and the client asks
+        // again.
+        using var server = Loopback.Server();
+        using var pump = new FramePump(server);
+        using var client = Loopback.Client(server);
+        client.Start();
+        Wait.For(() => client.Statistics.ModelDefinitions >= 1 && client.ModelDefinitions is not null, Patience, "the first, empty definitions");
+        Assert.Empty(client.ModelDefinitions!.Descriptions);
+        server.SetModelDefinitions(TestFrames.Definitions("Late"));
+        Wait.For(() => client.ModelDefinitions is { Descriptions.Count: > 0 }, Patience, "the definitions set later");
+        Assert.Equal("Late", ((MarkerSetDescription)client.ModelDefinitions!.Descriptions[0]).Name);
+    }
+
+    [Fact]
     public void RestartedUpstream_IsNoticedWithin2s_AndPickedUpAgainWithin2s()
     {
         var first = Loopback.Server();

@@ -197,7 +197,7 @@ public sealed class NatNetServer : IDisposable
         ArgumentNullException.ThrowIfNull(definitions);
         lock (_stateLock)
         {
-            var changed = _models is not null || _rawModelPacket is not null;
+            var changed = DefinitionsMayHaveBeenServed();
             _models = definitions;
             _rawModelPacket = null;
             _modelPackets.Clear();
@@ -213,11 +213,21 @@ public sealed class NatNetServer : IDisposable
     {
         lock (_stateLock)
         {
+            var changed = DefinitionsMayHaveBeenServed();
             _models = null;
             _modelPackets.Clear();
             _rawModelPacket = packet.ToArray();
+            if (changed)
+            {
+                _modelsChangedFramesLeft = ModelsChangedFrames;
+            }
         }
     }
+
+    /// <summary>Whether a client may hold definitions that new ones replace: some were set before, or a client is
+    /// registered (one that asked before any were set was answered with empty ones, and only the frames' "tracked
+    /// models changed" flag makes it ask again). Under <see cref="_stateLock"/>.</summary>
+    private bool DefinitionsMayHaveBeenServed() => _models is not null || _rawModelPacket is not null || _clients.Count > 0;
 
     /// <summary>
     /// Encodes <paramref name="frame"/> (once per bitstream version in use) and sends it to the multicast
