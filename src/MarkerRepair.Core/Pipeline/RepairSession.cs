@@ -931,7 +931,7 @@ public sealed class RepairSession
         }
         // The measurement left the run's own track by more than the floor (the spike's offset is gone from it).
         var departs = _runs.DepartureSquared(i, t, z, ctx.PredictedVelocity[i]) > floor2;
-        if (PlacementBacksMeasurement(i, PlaceAcceptChiSquare, departs ? PlaceAcceptChiSquare : double.NaN))
+        if (PlacementBacksMeasurement(i, PlaceAcceptChiSquare, departs ? PlaceAcceptChiSquare : Options.InnovationGateChiSquare))
         {
             // The markers that moved rigidly with it since its last trusted frame place it at the measurement, and the
             // prediction far off: the spike is over. The prediction coasted while the marker was held off, and a limb
@@ -940,8 +940,8 @@ public sealed class RepairSession
             // partners alone could not tell. When the measurement has also left the run's track, the prediction need only
             // be outside the placement's 99% region, not the gate: the filter coasted unfed through the spike, and a slow
             // shoulder marker's prediction, 56 mm off after a 9-frame spike, stood only 4.1 to 4.5 sd from the placement
-            // (chi-square 16.5 to 20), so the real marker was rejected for two more frames. The filter restarts with the velocity from the last output,
-            // which the stages kept with the limb, not the coasting one.
+            // (chi-square 16.5 to 20), so the real marker was rejected for two more frames. The filter restarts with the
+            // velocity from the last output, which the stages kept with the limb, not the coasting one.
             ctx.AddEvent(RepairEventKind.JumpEnd, i, -1, _runs.RunLength(i));
             ctx.AddEvent(RepairEventKind.JumpAcquitted, i);
             _suspectValid[i] = false;
@@ -1027,7 +1027,8 @@ public sealed class RepairSession
         {
             return verdict > 0;
         }
-        return PlacementBacksMeasurement(i, Options.InnovationGateChiSquare);
+        var gate = Options.InnovationGateChiSquare;
+        return PlacementBacksMeasurement(i, gate, gate);
     }
 
     /// <summary>Marker <paramref name="i"/>'s partners' distances back its prediction against its measurement
@@ -1048,12 +1049,11 @@ public sealed class RepairSession
         && measured > Options.InnovationGateChiSquare && measured > predicted;
 
     /// <summary>The markers that moved rigidly with marker <paramref name="i"/> since its last trusted frame place it
-    /// at its measurement (within <paramref name="measuredBound"/>, by default <see cref="PlaceAcceptChiSquare"/>), and its
-    /// prediction far off (outside <paramref name="predictedBound"/>, by default the gate, and four times as far). False
-    /// without a geometry.</summary>
-    private bool PlacementBacksMeasurement(int i, double measuredBound = PlaceAcceptChiSquare, double predictedBound = double.NaN) =>
+    /// at its measurement (within <paramref name="measuredBound"/>), and its prediction far off (outside
+    /// <paramref name="predictedBound"/>, and four times as far). False without a geometry.</summary>
+    private bool PlacementBacksMeasurement(int i, double measuredBound, double predictedBound) =>
         _ctx.GeometryPlace(i, _ctx.PredictedPosition[i], out var measured, out var predicted)
-        && measured <= measuredBound && predicted > (double.IsNaN(predictedBound) ? Options.InnovationGateChiSquare : predictedBound)
+        && measured <= measuredBound && predicted > predictedBound
         && measured * PlaceAcceptDistanceRatio2 < predicted;
 
     /// <summary>Marker <paramref name="i"/> was measured (accepted or rejected) in the previous frame: during

@@ -160,7 +160,7 @@ public sealed class RigidBodyStage : IFrameStage
             // Measured markers the segment's fit left out as too far from their template: in this pose the template
             // does not fit them, nor perhaps the markers it fills.
             var s = segmentOf[i];
-            if (s >= 0 && quality[s] != SegmentFitQuality.None && misTracked[i] && _weights[i] > 0 && double.IsFinite(deviation[i]))
+            if (s >= 0 && quality[s] != SegmentFitQuality.None && LeftOutByFit(i, misTracked, deviation))
             {
                 _droppedSquares[s] += deviation[i] * deviation[i];
                 _droppedCount[s]++;
@@ -256,7 +256,7 @@ public sealed class RigidBodyStage : IFrameStage
             // template was where it could be checked, per axis their mean square deviation from it. On the tennis
             // serve, early in the take, the online model held the whole racket arm as one group; with the hand hidden,
             // its fit kept two of four measured arm markers and placed the hand 540 mm off while stating 42 mm per axis.
-            var self = misTracked[i] && _weights[i] > 0 && double.IsFinite(deviation[i]);
+            var self = LeftOutByFit(i, misTracked, deviation);
             var dropped = _droppedCount[s] - (self ? 1 : 0);
             if (dropped > 0)
             {
@@ -406,6 +406,11 @@ public sealed class RigidBodyStage : IFrameStage
         var p = context.PredictedPosition[i];
         return !p.IsValid || !template.IsValid || (template - p).LengthSquared < (measured - p).LengthSquared;
     }
+
+    /// <summary>Marker <paramref name="i"/> was measured (it had a weight in the fit) and its segment's fit left it out as
+    /// too far from its template, by a known deviation.</summary>
+    private bool LeftOutByFit(int i, ReadOnlySpan<bool> misTracked, ReadOnlySpan<double> deviation) =>
+        misTracked[i] && _weights[i] > 0 && double.IsFinite(deviation[i]);
 
     internal static bool IsAccepted(MeasurementStatus s) =>
         s is MeasurementStatus.Accepted or MeasurementStatus.Relabelled or MeasurementStatus.Swapped;
